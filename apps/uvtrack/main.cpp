@@ -1,6 +1,7 @@
 // uvtrack command-line tool: parses arguments, calls the library, catches errors.
 // Exit codes: 0 success, 2 bad input (nothing written), 3 a run diverged (its outputs are
-// written), 1 unexpected internal error.
+// written), 4 `reproduce --fail-on-check` and a check failed (the report is written),
+// 1 unexpected internal error.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "uvtrack/model/vehicle_model.hpp"
 #include "uvtrack/scenario/runner.hpp"
 #include "uvtrack/scenario/scenario.hpp"
+#include "uvtrack/study/study.hpp"
 
 namespace {
 
@@ -21,6 +23,7 @@ using namespace uvtrack;
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
+constexpr int kExitCheckFailed = 4;
 
 std::string FormatMatrix(const Matrix6& M, int indent) {
   std::ostringstream os;
@@ -125,6 +128,36 @@ int Report(const std::vector<scenario::RunSummary>& runs) {
   return code;
 }
 
+int Reproduce(const std::string& name, const std::string& out_dir, bool list, bool no_plots, bool quiet,
+              bool fail_on_check) {
+  if (list) {
+    for (const auto& s : study::ListStudies()) {
+      std::cout << std::left << std::setw(24) << s.name << s.description << "\n" << std::string(24, ' ') << s.paper << "\n";
+    }
+    return 0;
+  }
+  if (name.empty() || out_dir.empty()) {
+    std::cerr << "error: reproduce needs a study name and --out DIR (e.g. uvtrack reproduce underactuated-ntsmc "
+                 "--out out/ntsmc); `uvtrack reproduce --list` lists the studies\n";
+    return kExitBadInput;
+  }
+  study::StudyOptions opt;
+  opt.plots = !no_plots;
+  opt.progress = quiet ? nullptr : &std::cerr;
+  opt.warnings = &std::cerr;
+  const study::StudyOutcome r = study::Reproduce(name, out_dir, opt);
+  std::cout << "study " << r.study << ": " << r.passed() << " of " << r.checks.size() << " checks pass (" << r.runs
+            << " runs, " << r.diverged_runs << " diverged, " << std::fixed << std::setprecision(1) << r.wall_seconds
+            << " s)\n";
+  std::cout.unsetf(std::ios::fixed);
+  for (const auto& c : r.checks) {
+    std::cout << "  " << (c.pass ? "pass " : "FAIL ") << std::left << std::setw(34) << c.name << " ours "
+              << std::setprecision(4) << c.ours << " " << c.unit << "\n";
+  }
+  std::cout << "report written to " << out_dir << "/report.md\n";
+  return fail_on_check && r.passed() != r.checks.size() ? kExitCheckFailed : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,9 +165,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "uvtrack 0.1.0");
 
-  std::string scenario_file, out_dir, controller_name, list_what, show_what, show_name;
+  std::string scenario_file, out_dir, controller_name, list_what, show_what, show_name, study_name;
   std::vector<std::string> sets;
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, list_studies = false, fail_on_check = false;
 
   auto add_common = [&](CLI::App* c, bool with_out) {
     c->add_option("scenario", scenario_file, "scenario YAML file")->required()->check(CLI::ExistingFile);
@@ -157,6 +190,13 @@ int main(int argc, char** argv) {
   CLI::App* show = app.add_subcommand("show", "show a vehicle: resolved matrices and provenance");
   show->add_option("what", show_what, "vehicle")->required()->check(CLI::IsMember({"vehicle"}));
   show->add_option("name", show_name, "vehicle name or path to a vehicle file")->required();
+  CLI::App* reproduce = app.add_subcommand("reproduce", "run a paper's reproduction study and write report.json, report.md and figures");
+  reproduce->add_option("study", study_name, "study name (see --list)");
+  reproduce->add_option("--out", out_dir, "output folder (replaced when the study completes)");
+  reproduce->add_flag("--list", list_studies, "list the studies");
+  reproduce->add_flag("--no-plots", no_plots, "do not write figures");
+  reproduce->add_flag("--fail-on-check", fail_on_check, "exit with code 4 when a check fails");
+  reproduce->add_flag("-q,--quiet", quiet, "no progress on stderr");
 
   try {
     app.parse(argc, argv);
@@ -185,6 +225,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*show) return ShowVehicle(show_name);
+    if (*reproduce) return Reproduce(study_name, out_dir, list_studies, no_plots, quiet, fail_on_check);
 
     const scenario::Scenario s = scenario::Scenario::Load(scenario_file, sets);
     if (*validate) {

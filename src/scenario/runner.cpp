@@ -1,7 +1,5 @@
 #include "uvtrack/scenario/runner.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -12,6 +10,7 @@
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/plots.hpp"
+#include "uvtrack/output/staging.hpp"
 
 namespace uvtrack::scenario {
 
@@ -38,12 +37,7 @@ sim::ProgressFn MakeProgress(std::ostream* os, const std::string& label) {
   };
 }
 
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  if (!out) throw Error("cannot write " + p.string());
-  out << text;
-  if (!out) throw Error("failed writing " + p.string());
-}
+void WriteText(const fs::path& p, const std::string& text) { output::WriteTextFile(p, text); }
 
 output::Json MetricsJson(const RunSummary& r) {
   output::Json m = output::Json::Object();
@@ -65,62 +59,6 @@ output::Json MetricsJson(const RunSummary& r) {
   j.Set("metrics", m);
   return j;
 }
-
-/// A staging folder next to the destination; moved into place by Commit().
-class Staging {
- public:
-  explicit Staging(const fs::path& out) {
-    // Normalise ("out/run1/." -> "out/run1") so the staging folder is a sibling, never a child.
-    out_ = fs::absolute(out).lexically_normal();
-    while (!out_.empty() && (out_.filename().empty() || out_.filename() == ".")) out_ = out_.parent_path();
-    const fs::path cwd = fs::current_path().lexically_normal();
-    const auto rel = cwd.lexically_relative(out_);
-    if (out_ == out_.root_path() || (!rel.empty() && *rel.begin() != "..")) {
-      throw Error("--out " + out.string() + " is the working directory or one of its parents; "
-                  "choose a folder below it (uvtrack replaces the --out folder)");
-    }
-    const fs::path parent = out_.parent_path();
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    if (ec) throw Error("cannot create output folder " + parent.string() + ": " + ec.message());
-    if (fs::exists(out_) && !fs::is_directory(out_)) {
-      throw Error("output path " + out_.string() + " exists and is not a folder; choose another --out");
-    }
-    // An existing folder is replaced only when it is empty or an earlier uvtrack result (it holds
-    // resolved_scenario.yaml): --out must never delete a user's inputs.
-    if (fs::is_directory(out_) && !fs::is_empty(out_) && !fs::exists(out_ / "resolved_scenario.yaml")) {
-      throw Error("output folder " + out_.string() +
-                  " exists, is not empty and is not a uvtrack result folder; choose another --out "
-                  "(uvtrack only replaces folders it wrote)");
-    }
-    std::string staging_name = ".";
-    staging_name += out_.filename().string();
-    staging_name += ".partial-";
-    staging_name += std::to_string(::getpid());
-    dir_ = parent / staging_name;
-    fs::remove_all(dir_, ec);
-    fs::create_directories(dir_, ec);
-    if (ec) throw Error("cannot create " + dir_.string() + ": " + ec.message());
-  }
-  ~Staging() {
-    if (!committed_) {
-      std::error_code ec;
-      fs::remove_all(dir_, ec);
-    }
-  }
-  const fs::path& dir() const { return dir_; }
-  void Commit() {
-    std::error_code ec;
-    fs::remove_all(out_, ec);
-    fs::rename(dir_, out_, ec);
-    if (ec) throw Error("cannot move results into " + out_.string() + ": " + ec.message());
-    committed_ = true;
-  }
-
- private:
-  fs::path out_, dir_;
-  bool committed_ = false;
-};
 
 void MaybePlot(const std::vector<output::PlotSeries>& series, const fs::path& dir, const std::string& title,
                const RunOutputOptions& opt) {
@@ -193,7 +131,7 @@ RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt,
 }  // namespace
 
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir, const RunOutputOptions& opt) {
-  Staging stage(out_dir);
+  output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
   sim::RunResult result;
   RunSummary sum = RunOne(s, i, opt, &result);
   output::WriteLogCsv(result.log, stage.dir() / "log.csv");
@@ -205,7 +143,7 @@ RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir
 }
 
 std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_dir, const RunOutputOptions& opt) {
-  Staging stage(out_dir);
+  output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
   std::vector<sim::RunResult> results(s.num_controllers());
   std::vector<RunSummary> sums;
   for (std::size_t i = 0; i < s.num_controllers(); ++i) {

@@ -3,7 +3,8 @@
 # of eq. (34), x = 100 sin(0.01 t), y = 100 cos(0.01 t), z = 0.1 t, from the paper's initial state
 # (0, 95, 10) m at rest (Sec. 4), with the slow disturbance of Sec. 4 and a +-10 % plant
 # perturbation against the nominal model. Gains: the controller's defaults = the paper's Sec. 4
-# values. This is a scenario, not the reproduction study of issue 4 (no paper comparison here).
+# values. Case 1 of the reproduction study `uvtrack reproduce underactuated-ntsmc`
+# (docs/studies/underactuated-ntsmc.md); also runnable on its own with `uvtrack compare`.
 name: seed3_spiral
 description: >-
   seed3_auv tracks the seed-003 spiral (eq. 34) with the virtual-velocity + adaptive NTSMC

@@ -1,0 +1,162 @@
+#include "uvtrack/study/study.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "study/study_internal.hpp"
+#include "uvtrack/common/error.hpp"
+#include "uvtrack/output/json.hpp"
+#include "uvtrack/output/staging.hpp"
+
+namespace uvtrack::study {
+
+namespace internal {
+// One function per study (src/study/<study>.cpp).
+StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx);
+}  // namespace internal
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Entry {
+  StudyInfo info;
+  std::function<internal::StudyContent(const internal::StudyContext&)> run;
+};
+
+const std::vector<Entry>& Registry() {
+  static const std::vector<Entry> entries = {
+      {{"underactuated-ntsmc",
+        "Jiang, Guo, Yu (2018), 3-D trajectory tracking of an underactuated AUV: backstepping virtual velocities + "
+        "adaptive non-singular terminal SMC (seed 003)",
+        "seed 003: spiral (eq. 34) and cosine (eq. 35) cases of seed3_auv, tanh vs sign, seed sweep"},
+       internal::RunUnderactuatedNtsmc},
+  };
+  return entries;
+}
+
+std::string Escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') {
+      o += "\\|";
+    } else if (c == '\n') {
+      o += ' ';
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+output::Json CheckJson(const Check& c) {
+  output::Json j = output::Json::Object();
+  j.Set("name", c.name);
+  if (c.paper_value) {
+    j.Set("paper", *c.paper_value);
+  } else {
+    j.Set("paper", c.paper_text);
+  }
+  j.Set("ours", c.ours);
+  j.Set("tolerance", c.tolerance);
+  j.Set("pass", c.pass);
+  j.Set("unit", c.unit);
+  j.Set("description", c.description);
+  j.Set("paper_statement", c.paper_text);
+  if (!c.note.empty()) j.Set("note", c.note);
+  return j;
+}
+
+std::string ChecksTable(const std::vector<Check>& checks) {
+  std::ostringstream os;
+  os << "| check | paper | ours | criterion | result |\n|---|---|---|---|---|\n";
+  for (const auto& c : checks) {
+    const std::string paper = c.paper_value ? internal::Num(*c.paper_value) + " " + c.unit + " (" + c.paper_text + ")"
+                                            : c.paper_text;
+    os << "| `" << c.name << "` | " << Escape(paper) << " | " << internal::Num(c.ours) << " " << c.unit << " | "
+       << Escape(c.tolerance) << " | " << (c.pass ? "pass" : "**FAIL**") << " |\n";
+  }
+  os << "\n";
+  for (const auto& c : checks) {
+    os << "- **`" << c.name << "`** — " << c.description;
+    if (!c.note.empty()) os << " " << c.note;
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace
+
+std::size_t StudyOutcome::passed() const {
+  std::size_t n = 0;
+  for (const auto& c : checks) n += c.pass ? 1 : 0;
+  return n;
+}
+
+std::vector<StudyInfo> ListStudies() {
+  std::vector<StudyInfo> v;
+  for (const auto& e : Registry()) v.push_back(e.info);
+  return v;
+}
+
+StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const StudyOptions& options) {
+  const Entry* entry = nullptr;
+  std::string known;
+  for (const auto& e : Registry()) {
+    if (e.info.name == name) entry = &e;
+    known += (known.empty() ? "" : ", ") + e.info.name;
+  }
+  if (!entry) throw Error("unknown study '" + name + "'; studies: " + known + " (`uvtrack reproduce --list`)");
+
+  output::StagedDirectory stage(out_dir, "report.json");
+  internal::StudyContext ctx;
+  ctx.dir = stage.dir();
+  ctx.options = &options;
+  ctx.study = name;
+  const auto t0 = std::chrono::steady_clock::now();
+  internal::StudyContent content = entry->run(ctx);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  StudyOutcome out;
+  out.study = name;
+  out.checks = content.checks;
+  out.runs = content.runs;
+  out.diverged_runs = content.diverged_runs;
+  out.wall_seconds = wall;
+
+  output::Json j = output::Json::Object();
+  j.Set("study", name);
+  j.Set("paper", content.paper);
+  j.Set("command", "uvtrack reproduce " + name + " --out DIR");
+  output::Json checks = output::Json::Array();
+  for (const auto& c : content.checks) checks.Push(CheckJson(c));
+  j.Set("checks", checks);
+  output::Json summary = output::Json::Object();
+  summary.Set("checks", static_cast<unsigned long long>(out.checks.size()));
+  summary.Set("passed", static_cast<unsigned long long>(out.passed()));
+  summary.Set("runs", static_cast<unsigned long long>(out.runs));
+  summary.Set("diverged_runs", static_cast<unsigned long long>(out.diverged_runs));
+  j.Set("summary", summary);
+  j.Set("details", content.details);
+  output::WriteTextFile(ctx.dir / "report.json", j.Dump(2) + "\n");
+
+  std::ostringstream md;
+  md << "# Reproduction study `" << name << "`\n\n"
+     << "**Paper:** " << content.paper << "\n\n"
+     << "Regenerate with `uvtrack reproduce " << name << " --out DIR` (deterministic: the same build gives the "
+     << "same logs and numbers). Scenario files: `scenarios/studies/" << name << "/`; every run's resolved scenario "
+     << "and log are under `runs/`.\n\n"
+     << content.summary_md << "\n\n"
+     << "## Checks (" << out.passed() << " of " << out.checks.size() << " pass)\n\n"
+     << "A criterion is fixed in the study's code before it is evaluated (docs/studies/" << name
+     << ".md explains each); a failing check is reported, not tuned away.\n\n"
+     << ChecksTable(content.checks) << "\n"
+     << content.body_md;
+  output::WriteTextFile(ctx.dir / "report.md", md.str());
+  stage.Commit();
+  return out;
+}
+
+}  // namespace uvtrack::study

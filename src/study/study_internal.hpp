@@ -1,0 +1,73 @@
+// Private building blocks of the reproduction studies (src/study/*.cpp).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "uvtrack/output/json.hpp"
+#include "uvtrack/output/plots.hpp"
+#include "uvtrack/scenario/runner.hpp"
+#include "uvtrack/scenario/scenario.hpp"
+#include "uvtrack/study/study.hpp"
+
+namespace uvtrack::study::internal {
+
+/// Where a study writes (the staging folder) and how.
+struct StudyContext {
+  std::filesystem::path dir;
+  const StudyOptions* options = nullptr;
+  std::string study;
+};
+
+/// What a study returns to the report writer.
+struct StudyContent {
+  std::string paper;              ///< citation
+  std::string summary_md;         ///< a paragraph: what the paper reports and what we ran
+  std::vector<Check> checks;
+  std::string body_md;            ///< per-case results, figures, deviations (markdown)
+  output::Json details = output::Json::Object();  ///< extra machine-readable results
+  std::size_t runs = 0;
+  std::size_t diverged_runs = 0;
+};
+
+/// Loads scenarios/studies/<study>/<file> from the data search path, with `--set`-style overrides.
+scenario::Scenario LoadStudyScenario(const std::string& study, const std::string& file,
+                                     const std::vector<std::string>& sets = {});
+
+/// Every controller of a scenario, simulated on identical conditions.
+struct CaseRuns {
+  std::string name;                          ///< case name, folder runs/<name>
+  std::vector<scenario::RunSummary> summaries;
+  std::vector<sim::RunResult> results;
+  std::size_t index(const std::string& controller) const;  ///< throws when absent
+  const sim::Log& log(const std::string& controller) const { return results[index(controller)].log; }
+};
+
+/// Simulates every controller of `s`; writes runs/<case>/resolved_scenario.yaml and
+/// runs/<case>/<controller>/{log.csv, metrics.json}.
+CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const scenario::Scenario& s);
+
+/// Simulates controller i without writing anything (sweeps).
+sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i);
+
+/// Standard figures of a case into figures/<case>/ (no-op without plots or gnuplot). Returns the
+/// PNG paths relative to the study folder (for report.md).
+std::vector<std::string> CaseFigures(const StudyContext& ctx, const CaseRuns& c, const std::vector<output::Figure>& figures,
+                                     const std::vector<output::TelemetryPlot>& telemetry, const std::string& title);
+
+/// Largest rise of |column| above its running minimum, as a fraction of |column(t_0)|: 0 for a
+/// monotonically decreasing error norm ("no overshoot"), NaN when the initial value is 0.
+double LargestRebound(const sim::Log& log, const std::string& column);
+
+/// Mean of a column over [t_from, t_to] (time-weighted, trapezoid).
+double ColumnMean(const sim::Log& log, const std::string& column, double t_from, double t_to = 1e300);
+/// max |column| over [t_from, t_to].
+double ColumnMaxAbs(const sim::Log& log, const std::string& column, double t_from = -1e300, double t_to = 1e300);
+
+/// Number formatting for reports: `digits` significant digits, "n/a" for NaN.
+std::string Num(double v, int digits = 4);
+/// A markdown image line for each figure path.
+std::string FigureLines(const std::vector<std::string>& pngs);
+
+}  // namespace uvtrack::study::internal

@@ -1,0 +1,416 @@
+// Reproduction study of seed 003 (docs/studies/underactuated-ntsmc.md).
+//
+// Jiang, Guo, Yu (2018): an underactuated AUV (surge force, pitch and yaw torque) tracks a spiral
+// (Case 1, eq. 34) and a cosine trajectory (Case 2, eq. 35) with virtual-velocity backstepping
+// (eq. 10) and adaptive non-singular terminal SMC (eqs. 15-29), under a +-10 % parameter
+// perturbation and a slow disturbance (Sec. 4). The paper reports figures only; its statements
+// (convergence "around 35 s", "no obvious overshoot", "v ~ 0.1 m/s, w ~ 0", "no chattering") are
+// turned into checks whose criteria are fixed below.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "study/study_internal.hpp"
+#include "uvtrack/metrics/metrics.hpp"
+#include "uvtrack/model/vehicle_model.hpp"
+
+namespace uvtrack::study::internal {
+
+namespace {
+
+constexpr const char* kStudy = "underactuated-ntsmc";
+constexpr const char* kTanh = "ntsmc_tanh";
+constexpr const char* kSign = "ntsmc_sign";
+
+// Criteria (fixed before evaluation; docs/studies/underactuated-ntsmc.md §3).
+constexpr double kConvergenceBand = 0.02;     // converged: |e_p| stays within 2 % of |e_p(0)|
+constexpr double kPaperSpiralConvergence = 35.0;  // s, "converges to zero around 35 s" (Fig. 6a)
+constexpr double kConvergenceTolerance = 10.0;    // s, reading "around 35 s" off a figure
+constexpr double kSteadyFraction = 0.01;      // steady RMS <= 1 % of |e_p(0)|: zero at the figure's scale
+constexpr double kMaxRebound = 0.05;          // "no obvious overshoot": |e_p| never rises > 5 % of |e_p(0)|
+constexpr double kPaperSway = 0.1;            // m/s, "v ~ 0.1 m/s" (Fig. 7a)
+constexpr double kSwayTolerance = 0.05;       // m/s
+constexpr double kHeaveTolerance = 0.02;      // m/s, "w ~ 0"
+constexpr double kBoundedSpeed = 1.0;         // m/s: |v|, |w| stay below the cruise speed
+constexpr double kChatterRatio = 0.01;        // TV rate of tanh <= 1 % of sign's
+constexpr int kSweepSeeds = 10;
+
+struct CaseNumbers {
+  double e0 = 0.0;
+  double t_conv = std::nan("");   // 2 % band
+  double t_conv5 = std::nan("");
+  double t_conv1 = std::nan("");
+  double rebound = std::nan("");
+  double steady_rms = std::nan("");
+  double steady_max = std::nan("");
+  double steady_from = 0.0;
+  double v_mean = std::nan(""), w_mean = std::nan("");
+  double v_max = std::nan(""), w_max = std::nan("");
+  double tv_rate = std::nan("");
+  bool reached_end = false;
+};
+
+double OrNan(const std::optional<double>& v) { return v ? *v : std::nan(""); }
+
+CaseNumbers Analyse(const sim::RunResult& r, double steady_from) {
+  CaseNumbers n;
+  n.reached_end = r.status == sim::RunStatus::kReachedEnd;
+  const sim::Log& log = r.log;
+  if (log.rows() < 2) return n;
+  n.e0 = log.column("err.pos").front();
+  n.rebound = LargestRebound(log, "err.pos");
+  n.v_max = ColumnMaxAbs(log, "v");
+  n.w_max = ColumnMaxAbs(log, "w");
+  if (!n.reached_end) return n;
+  n.t_conv = OrNan(metrics::SettlingTimeRelative(log, "err.pos", kConvergenceBand));
+  n.t_conv5 = OrNan(metrics::SettlingTimeRelative(log, "err.pos", 0.05));
+  n.t_conv1 = OrNan(metrics::SettlingTimeRelative(log, "err.pos", 0.01));
+  n.steady_from = steady_from;
+  const auto st = metrics::PositionErrorStatistics(log, metrics::TimeWindow::After(steady_from));
+  n.steady_rms = st.rmse;
+  n.steady_max = st.max;
+  n.v_mean = ColumnMean(log, "v", steady_from);
+  n.w_mean = ColumnMean(log, "w", steady_from);
+  const DofMask inputs{(1u << 0) | (1u << 4) | (1u << 5)};
+  n.tv_rate = metrics::TauTotalVariation(log, metrics::TauSignal::kApplied, inputs,
+                                         metrics::TimeWindow::After(steady_from))
+                  .per_second;
+  return n;
+}
+
+output::Json NumbersJson(const CaseNumbers& n) {
+  output::Json j = output::Json::Object();
+  j.Set("reached_end", n.reached_end);
+  j.Set("initial_position_error_m", n.e0);
+  j.Set("convergence_time_2pct_s", n.t_conv);
+  j.Set("convergence_time_5pct_s", n.t_conv5);
+  j.Set("convergence_time_1pct_s", n.t_conv1);
+  j.Set("largest_rebound_fraction", n.rebound);
+  j.Set("steady_window_from_s", n.steady_from);
+  j.Set("steady_rms_position_error_m", n.steady_rms);
+  j.Set("steady_max_position_error_m", n.steady_max);
+  j.Set("steady_mean_v_mps", n.v_mean);
+  j.Set("steady_mean_w_mps", n.w_mean);
+  j.Set("max_abs_v_mps", n.v_max);
+  j.Set("max_abs_w_mps", n.w_max);
+  j.Set("tau_total_variation_per_s", n.tv_rate);
+  return j;
+}
+
+std::string NumbersRow(const std::string& label, const CaseNumbers& n) {
+  std::ostringstream os;
+  os << "| " << label << " | " << Num(n.e0) << " | " << Num(n.t_conv5) << " | " << Num(n.t_conv) << " | "
+     << Num(n.t_conv1) << " | " << Num(100.0 * n.rebound, 3) << " | " << Num(1000.0 * n.steady_rms) << " | "
+     << Num(1000.0 * n.steady_max) << " | " << Num(n.v_mean, 3) << " | " << Num(n.w_mean, 3) << " | "
+     << Num(n.v_max, 3) << " / " << Num(n.w_max, 3) << " | " << Num(n.tv_rate, 3) << " |\n";
+  return os.str();
+}
+
+constexpr const char* kNumbersHeader =
+    "| run | e_p(0) m | t 5 % s | t 2 % s | t 1 % s | rebound % | steady RMS mm | steady max mm | mean v m/s | "
+    "mean w m/s | max abs v / w m/s | TV(tau) N/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return std::nan("");
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct Sweep {
+  std::vector<double> t_conv, steady_rms;
+  int diverged = 0;
+};
+
+Sweep SeedSweep(const std::string& file, double steady_from, std::size_t* runs, std::size_t* diverged) {
+  Sweep s;
+  for (int seed = 1; seed <= kSweepSeeds; ++seed) {
+    const scenario::Scenario sc = LoadStudyScenario(kStudy, file, {"seed=" + std::to_string(seed)});
+    const sim::RunResult r = SimulateOnly(sc, 0);
+    ++*runs;
+    const CaseNumbers n = Analyse(r, steady_from);
+    if (!n.reached_end) {
+      ++s.diverged;
+      ++*diverged;
+      continue;
+    }
+    s.t_conv.push_back(n.t_conv);
+    s.steady_rms.push_back(n.steady_rms);
+  }
+  return s;
+}
+
+std::string SweepRow(const std::string& label, const Sweep& s) {
+  auto mm = [](const std::vector<double>& v, double scale) {
+    if (v.empty()) return std::string("n/a");
+    return Num(scale * *std::min_element(v.begin(), v.end())) + " / " + Num(scale * Median(v)) + " / " +
+           Num(scale * *std::max_element(v.begin(), v.end()));
+  };
+  std::ostringstream os;
+  os << "| " << label << " | " << kSweepSeeds << " | " << s.diverged << " | " << mm(s.t_conv, 1.0) << " | "
+     << mm(s.steady_rms, 1000.0) << " |\n";
+  return os.str();
+}
+
+output::Json SweepJson(const Sweep& s) {
+  output::Json j = output::Json::Object();
+  j.Set("seeds", kSweepSeeds);
+  j.Set("diverged", s.diverged);
+  j.Set("convergence_time_2pct_s", output::Json::Array(s.t_conv));
+  j.Set("steady_rms_position_error_m", output::Json::Array(s.steady_rms));
+  return j;
+}
+
+std::vector<output::TelemetryPlot> TelemetryFigures() {
+  output::TelemetryPlot vel;
+  vel.name = "virtual_velocity_errors";
+  vel.title = "velocity errors u_e, v_e, w_e (eq. 7)";
+  vel.columns = {"tel.inner.u_e", "tel.inner.v_e", "tel.inner.w_e"};
+  vel.panels = true;
+  output::TelemetryPlot est;
+  est.name = "disturbance_estimates";
+  est.title = "adaptive estimates f1_hat, f5_hat, f6_hat (eq. 29)";
+  est.columns = {"tel.inner.f1_hat", "tel.inner.f5_hat", "tel.inner.f6_hat"};
+  est.panels = true;
+  output::TelemetryPlot sl;
+  sl.name = "sliding_variables";
+  sl.title = "sliding variables S1, S2, S3 (eqs. 15, 21, 22)";
+  sl.columns = {"tel.inner.S1", "tel.inner.S2", "tel.inner.S3"};
+  sl.panels = true;
+  return {vel, est, sl};
+}
+
+const std::vector<output::Figure> kFigures = {output::Figure::kPath3d,         output::Figure::kPathXy,
+                                              output::Figure::kPathXz,         output::Figure::kPositionErrors,
+                                              output::Figure::kVelocities,     output::Figure::kControlInputs};
+
+}  // namespace
+
+StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
+  StudyContent out;
+  out.paper =
+      "Y. Jiang, C. Guo, H. Yu (2018), Three-dimensional trajectory tracking control of an underactuated AUV based "
+      "on robust adaptive algorithm, Trans. Can. Soc. Mech. Eng. (seed 003)";
+  out.summary_md =
+      "The paper simulates an underactuated AUV (surge force, pitch and yaw torque; roll neglected) with "
+      "virtual-velocity backstepping (eq. 10) and adaptive non-singular terminal sliding-mode control (eqs. 15-29, "
+      "tanh instead of sign) under a +-10 % parameter perturbation and the slow disturbance of Sec. 4. It reports "
+      "figures only. We run both of its cases with the vehicle `seed3_auv`, the paper's gains and initial states, "
+      "the controller as published with tanh and the same controller with sign (the chattering comparison), and "
+      "a sweep over 10 perturbation seeds. Our reading of the garbled equations and our one deliberate deviation "
+      "(the sway/heave loop inverts the kinematic coupling; see below) are in docs/controllers/seed3_ntsmc.md.";
+
+  const double spiral_steady = 50.0, cosine_steady = 100.0;  // the scenario files' metric windows
+  const scenario::Scenario spiral = LoadStudyScenario(kStudy, "spiral.yaml");
+  const scenario::Scenario cosine = LoadStudyScenario(kStudy, "cosine.yaml");
+  const scenario::Scenario literal = LoadStudyScenario(kStudy, "spiral_literal.yaml");
+  const CaseRuns sp = RunCase(ctx, "spiral", spiral);
+  const CaseRuns co = RunCase(ctx, "cosine", cosine);
+  const CaseRuns li = RunCase(ctx, "spiral_literal", literal);
+  for (const CaseRuns* c : {&sp, &co, &li}) {
+    out.runs += c->results.size();
+    for (const auto& r : c->results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  }
+  const CaseNumbers sp_t = Analyse(sp.results[sp.index(kTanh)], spiral_steady);
+  const CaseNumbers sp_s = Analyse(sp.results[sp.index(kSign)], spiral_steady);
+  const CaseNumbers co_t = Analyse(co.results[co.index(kTanh)], cosine_steady);
+  const CaseNumbers co_s = Analyse(co.results[co.index(kSign)], cosine_steady);
+
+  if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": seed sweep (2 x " << kSweepSeeds << " runs)\n";
+  const Sweep sw_sp = SeedSweep("spiral.yaml", spiral_steady, &out.runs, &out.diverged_runs);
+  const Sweep sw_co = SeedSweep("cosine.yaml", cosine_steady, &out.runs, &out.diverged_runs);
+
+  // ---- checks ----
+  {
+    Check c;
+    c.name = "spiral_convergence_time";
+    c.description = "Spiral: time after which the position error norm |e_p| stays within 2 % of |e_p(0)| (tanh).";
+    c.paper_value = kPaperSpiralConvergence;
+    c.paper_text = "position errors converge to zero around 35 s (Fig. 6a)";
+    c.ours = sp_t.t_conv;
+    c.unit = "s";
+    c.tolerance = "|ours - 35| <= 10 s (a time read off a figure)";
+    c.pass = std::abs(c.ours - kPaperSpiralConvergence) <= kConvergenceTolerance;
+    // Kinematic bound: eq. (10) closes each position error at most at the saturation speed alpha
+    // (the paper's alpha = 0.5 m/s on every axis), so |e_i(0)| / alpha is a lower bound.
+    const sim::Log& lg = sp.log(kTanh);
+    const double bound = std::max({std::abs(lg.column("err.x").front()), std::abs(lg.column("err.y").front()),
+                                    std::abs(lg.column("err.z").front())}) /
+                         0.5;
+    c.note = "5 % / 1 % band times: " + Num(sp_t.t_conv5) + " s / " + Num(sp_t.t_conv1) +
+             " s. The outer loop (eq. 10) closes each axis at most at alpha = 0.5 m/s, so the largest initial "
+             "component error gives a lower bound of " + Num(bound, 3) +
+             " s; ours is close to it, i.e. our inner loop tracks the virtual velocities almost immediately. The "
+             "paper's slower 35 s points to a slower velocity loop in its simulation, which its text does not let "
+             "us reproduce.";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "spiral_no_overshoot";
+    c.description = "Spiral: largest rise of |e_p| above its running minimum, relative to |e_p(0)| (tanh).";
+    c.paper_value = 0.0;
+    c.paper_text = "no obvious overshoot and oscillation (Fig. 6a)";
+    c.ours = sp_t.rebound;
+    c.unit = "(fraction)";
+    c.tolerance = "ours <= 0.05";
+    c.pass = c.ours <= kMaxRebound;
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "spiral_steady_error";
+    c.description = "Spiral: RMS of |e_p| over t >= 50 s (tanh).";
+    c.paper_text = "errors at zero after convergence (Fig. 6a; no number given)";
+    c.ours = sp_t.steady_rms;
+    c.unit = "m";
+    c.tolerance = "ours <= 1 % of |e_p(0)| = " + Num(kSteadyFraction * sp_t.e0, 3) + " m (zero at the figure's scale)";
+    c.pass = c.ours <= kSteadyFraction * sp_t.e0;
+    c.note = "Steady maximum " + Num(sp_t.steady_max) + " m; the sign() variant: RMS " + Num(sp_s.steady_rms) + " m.";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "cosine_convergence_time";
+    c.description = "Cosine: time after which |e_p| stays within 2 % of |e_p(0)| (tanh).";
+    c.paper_text = "position errors gradually converge to zero in finite time (Fig. 10; no time given)";
+    c.ours = co_t.t_conv;
+    c.unit = "s";
+    c.tolerance = "converges before the end of the run (300 s); the paper gives no time";
+    c.pass = std::isfinite(c.ours);
+    c.note = "5 % / 1 % band times: " + Num(co_t.t_conv5) + " s / " + Num(co_t.t_conv1) + " s; initial error " +
+             Num(co_t.e0) + " m.";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "cosine_steady_error";
+    c.description = "Cosine: RMS of |e_p| over t >= 100 s (tanh).";
+    c.paper_text = "accurate tracking after convergence (Fig. 8-10; no number given)";
+    c.ours = co_t.steady_rms;
+    c.unit = "m";
+    c.tolerance = "ours <= 1 % of |e_p(0)| = " + Num(kSteadyFraction * co_t.e0, 3) + " m";
+    c.pass = c.ours <= kSteadyFraction * co_t.e0;
+    c.note = "Steady maximum " + Num(co_t.steady_max) + " m.";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "sway_velocity_bounded";
+    c.description = "Spiral: mean sway velocity v over t >= 50 s (tanh); bounded: max |v| over the run.";
+    c.paper_value = kPaperSway;
+    c.paper_text = "sway velocity v ~ 0.1 m/s, bounded (Fig. 7a, Lemma 1)";
+    c.ours = sp_t.v_mean;
+    c.unit = "m/s";
+    c.tolerance = "|ours - 0.1| <= 0.05 m/s and max |v| <= 1 m/s over the run";
+    c.pass = std::abs(c.ours - kPaperSway) <= kSwayTolerance && sp_t.v_max <= kBoundedSpeed;
+    // Steady turn balance of the sway equation of eq. (2): 0 = -m1 u r - (Y_v + Y_|v|v |v|) v.
+    const model::VehicleParams& nom = spiral.nominal_params();
+    const sim::Log& lg = sp.log(kTanh);
+    const double u_mean = ColumnMean(lg, "u", spiral_steady);
+    const double r_mean = ColumnMean(lg, "r", spiral_steady);
+    const double m1 = model::VehicleModel(nom).M()(0, 0);
+    const double d2 = nom.D_lin(1, 1) + nom.D_quad(1) * std::abs(sp_t.v_mean);
+    const double v_balance = -m1 * u_mean * r_mean / d2;
+    c.note = "max |v| = " + Num(sp_t.v_max, 3) +
+             " m/s (transient included). With the paper's listed parameters the steady turn balance of eq. (2)'s "
+             "sway equation, v = -m1 u r / (Y_v + Y_|v|v |v|) with m1 = " + Num(m1) + " kg, mean u = " +
+             Num(u_mean, 3) + " m/s, mean r = " + Num(r_mean, 3) + " rad/s, gives v = " + Num(v_balance, 3) +
+             " m/s: our value is what the listed model implies, so the paper's 0.1 m/s does not follow from its "
+             "own parameters (or was read in the transient).";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "heave_velocity_near_zero";
+    c.description = "Spiral: mean heave velocity w over t >= 50 s (tanh); bounded: max |w| over the run.";
+    c.paper_value = 0.0;
+    c.paper_text = "heave velocity w ~ 0 m/s, bounded (Fig. 7a, Lemma 1)";
+    c.ours = sp_t.w_mean;
+    c.unit = "m/s";
+    c.tolerance = "|ours| <= 0.02 m/s and max |w| <= 1 m/s over the run";
+    c.pass = std::abs(c.ours) <= kHeaveTolerance && sp_t.w_max <= kBoundedSpeed;
+    c.note = "max |w| = " + Num(sp_t.w_max, 3) + " m/s (transient included).";
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "no_chattering";
+    c.description =
+        "Spiral: total variation of (tau_u, tau_q, tau_r) per second over t >= 50 s, tanh controller, compared with "
+        "the same controller using sign().";
+    c.paper_text = "control inputs smooth, no chattering (Fig. 7b); sign() is what tanh replaces";
+    c.ours = sp_t.tv_rate;
+    c.unit = "N/s";
+    c.tolerance = "ours <= 1 % of the sign() controller's (" + Num(sp_s.tv_rate, 3) + " N/s)";
+    c.pass = c.ours <= kChatterRatio * sp_s.tv_rate;
+    c.note = "Cosine case: " + Num(co_t.tv_rate, 3) + " N/s (tanh) vs " + Num(co_s.tv_rate, 3) + " N/s (sign).";
+    out.checks.push_back(c);
+  }
+
+  // ---- details ----
+  output::Json cases = output::Json::Object();
+  output::Json jsp = output::Json::Object();
+  jsp.Set(kTanh, NumbersJson(sp_t));
+  jsp.Set(kSign, NumbersJson(sp_s));
+  jsp.Set("seed_sweep_tanh", SweepJson(sw_sp));
+  cases.Set("spiral", jsp);
+  output::Json jco = output::Json::Object();
+  jco.Set(kTanh, NumbersJson(co_t));
+  jco.Set(kSign, NumbersJson(co_s));
+  jco.Set("seed_sweep_tanh", SweepJson(sw_co));
+  cases.Set("cosine", jco);
+  output::Json jli = output::Json::Object();
+  for (std::size_t i = 0; i < li.summaries.size(); ++i) {
+    output::Json r = output::Json::Object();
+    r.Set("status", std::string(sim::ToString(li.summaries[i].status)));
+    r.Set("reason", li.summaries[i].reason);
+    r.Set("t_end", li.summaries[i].t_end);
+    jli.Set(li.summaries[i].controller, r);
+  }
+  cases.Set("spiral_literal", jli);
+  out.details.Set("cases", cases);
+
+  // ---- report body ----
+  std::ostringstream md;
+  md << "## Setup\n\n";
+  for (const auto* s : {&spiral, &cosine}) {
+    md << "**" << s->name() << "** (`scenarios/studies/" << kStudy << "/" << (s == &spiral ? "spiral" : "cosine")
+       << ".yaml`):\n\n";
+    for (const auto& e : s->EffectSummary()) md << "- " << e << "\n";
+    md << "\n";
+  }
+  md << "## Results per run\n\n"
+     << "Convergence time t X % = time after which |e_p| stays within X % of |e_p(0)|; rebound = largest rise of "
+        "|e_p| above its running minimum; steady values over t >= 50 s (spiral) / 100 s (cosine); TV = total "
+        "variation of the applied inputs per second over the same window.\n\n"
+     << kNumbersHeader << NumbersRow("spiral, tanh", sp_t) << NumbersRow("spiral, sign", sp_s)
+     << NumbersRow("cosine, tanh", co_t) << NumbersRow("cosine, sign", co_s) << "\n"
+     << "Seed sweep (tanh; seeds 1-" << kSweepSeeds << " re-draw the +-10 % perturbation; min / median / max):\n\n"
+     << "| case | seeds | diverged | t 2 % s | steady RMS mm |\n|---|---|---|---|---|\n"
+     << SweepRow("spiral", sw_sp) << SweepRow("cosine", sw_co) << "\n";
+
+  md << "## Where we differ from the paper, and why\n\n"
+     << "- **Kinematic coupling in the sway/heave loop.** Controlled literally (each of tau_q, tau_r inverting only "
+        "its own diagonal term, `kinematic_coupling: false`), the paper's gains do not work in our simulation: ";
+  for (std::size_t i = 0; i < li.summaries.size(); ++i) {
+    md << "`" << li.summaries[i].controller << "` " << sim::ToString(li.summaries[i].status) << " at t = "
+       << Num(li.summaries[i].t_end) << " s" << (li.summaries[i].reason.empty() ? "" : " (" + li.summaries[i].reason + ")")
+       << (i + 1 < li.summaries.size() ? ", " : ". ");
+  }
+  md << "The shipped default inverts the 2x2 coupling of the virtual velocities with pitch and yaw "
+        "(docs/controllers/seed3_ntsmc.md §3); all results above use it.\n"
+     << "- **Model.** The paper's garbled parameter list was reconstructed into `seed3_auv` "
+        "(docs/vehicles/seed3_auv.md); the perturbation draw (our seed) cannot be the paper's.\n"
+     << "- **Figures only.** The paper gives no numbers; each criterion above states how a figure statement was "
+        "turned into a number. The cosine trajectory's formula is garbled; our reading is in docs/references.md "
+        "(CosinePath) and the run length (300 s) is our choice.\n\n";
+
+  md << "## Figures\n\n### Spiral (Case 1)\n\n";
+  md << FigureLines(CaseFigures(ctx, sp, kFigures, TelemetryFigures(), "seed 003 spiral"));
+  md << "\n### Cosine (Case 2)\n\n";
+  md << FigureLines(CaseFigures(ctx, co, kFigures, TelemetryFigures(), "seed 003 cosine"));
+  out.body_md = md.str();
+  return out;
+}
+
+}  // namespace uvtrack::study::internal
