@@ -4,6 +4,7 @@
 //   BM_ControllerCompute/pid                BlueROV2 Heavy, default-scenario gains, restoring compensation
 //   BM_ControllerCompute/computed_torque    BlueROV2 Heavy, default-scenario gains, nominal model
 //   BM_ControllerCompute/torpedo_autopilot  REMUS 100 on a straight line at 1.5 m/s and 10 m depth (LOS)
+//   BM_ControllerCompute/seed3_ntsmc        seed3_auv on the seed-003 spiral (eq. 34), paper's gains
 //   BM_ReferenceSample/<trajectory>         ReferenceGenerator::Update + Sample
 //
 // Inputs: kSamples reference samples along the trajectory (helix of scenarios/default.yaml for the
@@ -20,6 +21,7 @@
 #include "bench_common.hpp"
 #include "uvtrack/control/computed_torque.hpp"
 #include "uvtrack/control/pid.hpp"
+#include "uvtrack/control/seed3_ntsmc.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
 #include "uvtrack/reference/reference.hpp"
 #include "uvtrack/reference/trajectories.hpp"
@@ -135,6 +137,24 @@ void BM_ControllerCompute_TorpedoAutopilot(benchmark::State& state) {
   RunCompute(state, ctrl, TrackingInputs(*TorpedoLine(), 200.0));
 }
 BENCHMARK(BM_ControllerCompute_TorpedoAutopilot)->Name("BM_ControllerCompute/torpedo_autopilot");
+
+/// Seed 003's spiral, eq. (34): x = 100 sin(0.01 t), y = 100 cos(0.01 t), z = 0.1 t.
+std::shared_ptr<const reference::ReferenceGenerator> Seed3Spiral() {
+  reference::HelixParams h;
+  h.radius = 100.0;
+  h.omega = -0.01;
+  h.phase = 0.5 * 3.14159265358979323846;
+  h.vertical_rate = 0.1;
+  return std::make_shared<reference::ReferenceGenerator>(std::make_shared<reference::Helix>(h),
+                                                         reference::AttitudeMode::kFromVelocity);
+}
+
+void BM_ControllerCompute_Seed3Ntsmc(benchmark::State& state) {
+  const scenario::VehicleInfo auv = Vehicle("seed3_auv");
+  const auto ctrl = control::MakeSeed3Controller({}, ContextOf(*auv.default_actuation, 0.01), auv.params);
+  RunCompute(state, *ctrl, TrackingInputs(*Seed3Spiral(), 150.0));
+}
+BENCHMARK(BM_ControllerCompute_Seed3Ntsmc)->Name("BM_ControllerCompute/seed3_ntsmc");
 
 void BM_ReferenceSample(benchmark::State& state, bool helix) {
   const auto gen = helix ? DefaultHelix() : TorpedoLine();
