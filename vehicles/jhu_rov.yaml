@@ -39,4 +39,4 @@ provenance:
   added_mass_coriolis: "none: M_A = 0, and the paper's ad^T_v M v term with M = diag(m_i) is reproduced exactly by C_RB(nu) nu computed from the mass_matrix (docs/vehicles/jhu_rov.md)"
   damping.linear: "SEED000's uncoupled model has no linear drag"
   damping.quadratic: "SEED000 Table V, d_i(t_f): -1259, -1429, -3083 N s^2/m^2 and -727.1, -783.4, -465.6 N m s^2 (printed units garbled), right-hand-side D(v) = sum |v_i| D_i v with only (D_i)_ii = d_i, used as magnitudes |d_i|: D_quad_i |nu_i| nu_i"
-  actuation: "SEED000 Sec. III-A: six thrusters give full control authority in 6 DOF, but the paper gives no thruster geometry or thrust limits, so the default actuation is a generalized force on all 6 DOFs without limits"
+  actuation: "SEED000 Sec. III-A: six thrusters give full control authority in 6 DOF, but the paper gives no thruster geometry or thrust limits, so the default actuation is a generalized force on all 6 DOFs without limits. An assumed six-thruster layout with propeller-speed dynamics and the paper's 5 N reversal stiction is vehicles/actuation/jhu_rov_thrusters.yaml (scenario key actuation_file; docs/vehicles/jhu_rov.md section 6)"

@@ -25,7 +25,9 @@ constexpr double kRowTolerance = 1e-9;
 constexpr double kRankTolerance = 1e-9;
 
 struct ThrusterState final : ActuationState {
-  ThrusterActuation::ThrustVector f_cmd;  // held thrust command, N
+  ThrusterActuation::ThrustVector f_cmd;    // held thrust command (allocation + saturation + deadband), N
+  ThrusterActuation::ThrustVector f_gated;  // f_cmd after the reversal gate: what the thruster follows, N
+  int direction[kMaxThrusters] = {};        // reversal-gate state per thruster: -1, 0 (stopped), +1
 };
 
 std::string Num(double v) {
@@ -64,6 +66,8 @@ std::string_view ToString(ThrusterParams::Dynamics d) {
       return "none";
     case ThrusterParams::Dynamics::kFirstOrder:
       return "first_order";
+    case ThrusterParams::Dynamics::kPropellerSpeed:
+      return "propeller_speed";
   }
   return "unknown";
 }
@@ -116,11 +120,55 @@ ThrusterActuation::ThrusterActuation(ThrusterParams p) : p_(std::move(p)) {
                   Num(std::max(s.f_max, -s.f_min)) + " N, so it could never produce thrust; reduce the deadband");
     }
   }
-  if (p_.dynamics == ThrusterParams::Dynamics::kFirstOrder &&
+  if (p_.dynamics != ThrusterParams::Dynamics::kNone &&
       (!(p_.time_constant > 0.0) || !std::isfinite(p_.time_constant))) {
-    throw Error("thruster actuation: first_order dynamics need time_constant > 0 s (got " + Num(p_.time_constant) +
-                "); set it, or use dynamics: none");
+    throw Error("thruster actuation: " + std::string(ToString(p_.dynamics)) + " dynamics need time_constant > 0 s (got " +
+                Num(p_.time_constant) + "); set it, or use dynamics: none");
   }
+  if (!(p_.reversal_threshold >= 0.0) || !std::isfinite(p_.reversal_threshold)) {
+    throw Error("thruster actuation: reversal_threshold must be >= 0 N (got " + Num(p_.reversal_threshold) +
+                "; 0 = no reversal stiction)");
+  }
+  if (!std::isfinite(p_.thrust_coefficient) || p_.thrust_coefficient < 0.0) {
+    throw Error("thruster actuation: thrust_coefficient must be a finite number >= 0 N s^2/rad^2 (got " +
+                Num(p_.thrust_coefficient) + ")");
+  }
+  const bool propeller = p_.dynamics == ThrusterParams::Dynamics::kPropellerSpeed;
+  const bool own_k = !p_.thrust_coefficients.empty(), own_rev = !p_.reversal_thresholds.empty();
+  if (own_k && static_cast<int>(p_.thrust_coefficients.size()) != n) {
+    throw Error("thruster actuation: thrust_coefficients has " + std::to_string(p_.thrust_coefficients.size()) +
+                " entries for " + std::to_string(n) + " thrusters; give one per thruster or none");
+  }
+  if (own_rev && static_cast<int>(p_.reversal_thresholds.size()) != n) {
+    throw Error("thruster actuation: reversal_thresholds has " + std::to_string(p_.reversal_thresholds.size()) +
+                " entries for " + std::to_string(n) + " thrusters; give one per thruster or none");
+  }
+  k_.resize(n);
+  f_rev_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const ThrusterSpec& s = p_.thrusters[i];
+    const std::string who = std::string("thrusters[") + std::to_string(i) + "] '" + s.name + "'";
+    if (own_k && (!(p_.thrust_coefficients[i] > 0.0) || !std::isfinite(p_.thrust_coefficients[i]))) {
+      throw Error(who + ": thrust_coefficient must be > 0 N s^2/rad^2 (got " + Num(p_.thrust_coefficients[i]) +
+                  "); remove it to use the actuation-wide value");
+    }
+    k_[i] = own_k ? p_.thrust_coefficients[i] : p_.thrust_coefficient;
+    if (propeller && !(k_[i] > 0.0)) {
+      throw Error(who + ": propeller_speed dynamics need a thrust coefficient k > 0 (f = k w|w|, N s^2/rad^2); set "
+                  "thrust_coefficient for the actuation or for this thruster");
+    }
+    if (own_rev && (!(p_.reversal_thresholds[i] >= 0.0) || !std::isfinite(p_.reversal_thresholds[i]))) {
+      throw Error(who + ": reversal_threshold must be >= 0 N (got " + Num(p_.reversal_thresholds[i]) + ")");
+    }
+    f_rev_[i] = own_rev ? p_.reversal_thresholds[i] : p_.reversal_threshold;
+    const double reach = std::max(s.f_max, -s.f_min);
+    if (f_rev_[i] > reach) {
+      throw Error(who + ": reversal_threshold " + Num(f_rev_[i]) + " N exceeds its largest thrust " + Num(reach) +
+                  " N, so it could never start; reduce the threshold");
+    }
+    if (f_rev_[i] > 0.0) reversal_gate_ = true;
+  }
+  command_channels_ = propeller || reversal_gate_;
 
   // ---- configuration matrix, column i = [e_i; r_i x e_i] (Fossen 2021, §11.2) ----
   T_.resize(6, n);
@@ -135,6 +183,9 @@ ThrusterActuation::ThrusterActuation(ThrusterParams p) : p_(std::move(p)) {
     f_max_[i] = s.f_max;
     inv_w_[i] = 1.0 / s.weight;
     names_.push_back(s.name);
+  }
+  if (command_channels_) {
+    for (int i = 0; i < n; ++i) names_.push_back(p_.thrusters[i].name + ".cmd");
   }
 
   // ---- actuated DOFs: the non-zero rows of T ----
@@ -215,12 +266,13 @@ ThrusterActuation::ThrusterActuation(ThrusterParams p) : p_(std::move(p)) {
 }
 
 int ThrusterActuation::num_states() const {
-  return p_.dynamics == ThrusterParams::Dynamics::kFirstOrder ? num_thrusters() : 0;
+  return p_.dynamics == ThrusterParams::Dynamics::kNone ? 0 : num_thrusters();
 }
 
 std::unique_ptr<ActuationState> ThrusterActuation::CreateState() const {
   auto s = std::make_unique<ThrusterState>();
   s->f_cmd = ThrustVector::Zero(num_thrusters());
+  s->f_gated = ThrustVector::Zero(num_thrusters());
   return s;
 }
 
@@ -342,9 +394,27 @@ void ThrusterActuation::Redistribute(const Vector6& tau_a, ThrustVector* f) cons
   for (int i = 0; i < n; ++i) (*f)[i] = std::clamp((*f)[i], f_min_[i], f_max_[i]);
 }
 
+double ThrusterActuation::ReversalGate(double command, double threshold, int* direction) {
+  const int c_sign = command > 0.0 ? 1 : (command < 0.0 ? -1 : 0);
+  const bool reaches = std::abs(command) >= threshold;
+  if (*direction == 0) {
+    if (c_sign != 0 && reaches) *direction = c_sign;
+  } else if (c_sign == -*direction) {
+    *direction = reaches ? c_sign : 0;  // a reversal: stuck at zero until |command| >= threshold
+  }
+  return *direction != 0 ? command : 0.0;
+}
+
 void ThrusterActuation::SetCommand(double, const Vector6& tau_cmd, ActuationState* state) const {
   auto* s = static_cast<ThrusterState*>(state);
   s->saturated = Allocate(tau_cmd, &s->f_cmd);
+  const int n = num_thrusters();
+  s->f_gated.resize(n);  // fixed capacity: never heap
+  if (!reversal_gate_) {
+    s->f_gated = s->f_cmd;
+    return;
+  }
+  for (int i = 0; i < n; ++i) s->f_gated[i] = ReversalGate(s->f_cmd[i], f_rev_[i], &s->direction[i]);
 }
 
 void ThrusterActuation::Evaluate(const double* x_act, const ActuationState& state, const Vector6&, double* x_act_dot,
@@ -352,17 +422,33 @@ void ThrusterActuation::Evaluate(const double* x_act, const ActuationState& stat
   const auto& s = static_cast<const ThrusterState&>(state);
   const int n = num_thrusters();
   Vector6 tau = Vector6::Zero();
-  const bool first_order = p_.dynamics == ThrusterParams::Dynamics::kFirstOrder;
   for (int i = 0; i < n; ++i) {
-    double f = s.f_cmd[i];
-    if (first_order) {
-      // f_dot = (f_cmd - f) / T_f. The applied thrust is the state, clamped to the box (RK4 of a
-      // stable first-order lag keeps it inside anyway; the clamp guards a too-large step).
-      x_act_dot[i] = (s.f_cmd[i] - x_act[i]) / p_.time_constant;
-      f = std::clamp(x_act[i], f_min_[i], f_max_[i]);
+    const double f_target = s.f_gated[i];
+    double f = f_target;
+    switch (p_.dynamics) {
+      case ThrusterParams::Dynamics::kNone:
+        break;
+      case ThrusterParams::Dynamics::kFirstOrder:
+        // f_dot = (f_cmd - f) / T_f. The applied thrust is the state, clamped to the box (RK4 of a
+        // stable first-order lag keeps it inside anyway; the clamp guards a too-large step).
+        x_act_dot[i] = (f_target - x_act[i]) / p_.time_constant;
+        f = std::clamp(x_act[i], f_min_[i], f_max_[i]);
+        break;
+      case ThrusterParams::Dynamics::kPropellerSpeed: {
+        // omega_c = sign(f_e) sqrt(|f_e| / k): the speed whose steady thrust k w|w| is f_e
+        // (seed 000 §III-A, f_th = k_th w_th |w_th|); omega_dot = (omega_c - omega) / T.
+        const double w = x_act[i];
+        const double w_c = std::copysign(std::sqrt(std::abs(f_target) / k_[i]), f_target);
+        x_act_dot[i] = (w_c - w) / p_.time_constant;
+        f = std::clamp(k_[i] * w * std::abs(w), f_min_[i], f_max_[i]);
+        break;
+      }
     }
     tau += T_.col(i) * f;
-    if (channel_out) channel_out[i] = f;
+    if (channel_out) {
+      channel_out[i] = f;
+      if (command_channels_) channel_out[n + i] = s.f_cmd[i];
+    }
   }
   *tau_applied = tau;
 }

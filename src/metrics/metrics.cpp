@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/math/rotations.hpp"
+#include "uvtrack/math/se3.hpp"
 
 namespace uvtrack::metrics {
 
@@ -376,6 +378,140 @@ MetricSet ComputeStandardMetrics(const sim::Log& log, const MetricOptions& optio
     add("compute_ns_max", c.max_ns, "ns", "maximum controller compute time (wall clock)", false);
   }
   return set;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Seed 000: exponential-coordinate MNE and model-match MAE.
+
+Se3ErrorSeries Se3TrackingErrorSeries(const sim::Log& log, const TimeWindow& window) {
+  const char* purpose = "the exponential-coordinate errors (seed 000 eqs. (2)-(4))";
+  const SampleRange r = SelectWindow(log, window);
+  const bool has_q = log.has("qw") && log.has("qx") && log.has("qy") && log.has("qz");
+  auto col = [&](const std::string& name) -> const std::vector<double>& { return RequireColumn(log, name, purpose); };
+  std::array<const std::vector<double>*, 6> eta{}, ref_eta{}, nu{}, ref_nu{};
+  for (int i = 0; i < 6; ++i) {
+    if (i < 3 || !has_q) eta[i] = &col(std::string(kEtaNames[i]));
+    ref_eta[i] = &col("ref." + std::string(kEtaNames[i]));
+    nu[i] = &col(std::string(kNuNames[i]));
+    ref_nu[i] = &col("ref." + std::string(kNuNames[i]));
+  }
+  std::array<const std::vector<double>*, 4> q{};
+  if (has_q) {
+    q = {&col("qw"), &col("qx"), &col("qy"), &col("qz")};
+  }
+  const auto& t = log.column("t");
+  Se3ErrorSeries out;
+  out.t.reserve(r.size());
+  out.position.reserve(r.size());
+  out.velocity.reserve(r.size());
+  for (std::size_t k = r.begin; k < r.end; ++k) {
+    Matrix3 R_a;
+    if (has_q) {
+      R_a = Quaternion((*q[0])[k], (*q[1])[k], (*q[2])[k], (*q[3])[k]).normalized().toRotationMatrix();
+    } else {
+      R_a = math::RotationFromEuler((*eta[3])[k], (*eta[4])[k], (*eta[5])[k]);
+    }
+    const Vector3 p_a((*eta[0])[k], (*eta[1])[k], (*eta[2])[k]);
+    const Matrix3 R_d = math::RotationFromEuler((*ref_eta[3])[k], (*ref_eta[4])[k], (*ref_eta[5])[k]);
+    const Vector3 p_d((*ref_eta[0])[k], (*ref_eta[1])[k], (*ref_eta[2])[k]);
+    Vector6 v_a, v_d;
+    for (int i = 0; i < 6; ++i) {
+      v_a[i] = (*nu[i])[k];
+      v_d[i] = (*ref_nu[i])[k];
+    }
+    const math::Se3ErrorCoordinates e =
+        math::ComputeSe3Error(math::Se3FromRp(R_a, p_a), v_a, math::Se3FromRp(R_d, p_d), v_d);
+    out.t.push_back(t[k]);
+    // A NaN pose or velocity propagates (Eigen's norm of a NaN vector is NaN).
+    out.position.push_back(e.delta_psi.norm());
+    out.velocity.push_back(e.delta_v.norm());
+  }
+  return out;
+}
+
+Se3TrackingMne Se3TrackingMneOf(const sim::Log& log, const TimeWindow& window) {
+  const Se3ErrorSeries s = Se3TrackingErrorSeries(log, window);
+  const double T = RequireDuration(s.t, "the exponential-coordinate MNE");
+  Se3TrackingMne m;
+  m.t_from = s.t.front();
+  m.t_to = s.t.back();
+  m.position_mne = TrapezoidIntegral(s.t, s.position) / T;
+  m.velocity_mne = TrapezoidIntegral(s.t, s.velocity) / T;
+  return m;
+}
+
+std::vector<Se3TrackingMne> Se3TrackingMneWindows(const sim::Log& log, double window_length, const TimeWindow& span) {
+  if (!(window_length > 0.0) || !std::isfinite(window_length)) {
+    throw Error("metrics: the MNE window length must be a positive finite number of seconds (got " + Fmt(window_length) +
+                "; the paper uses 900 s)");
+  }
+  const SampleRange r = SelectWindow(log, span);
+  const auto& t = log.column("t");
+  const double t0 = t[r.begin], t_last = t[r.end - 1];
+  std::vector<Se3TrackingMne> out;
+  for (long j = 0;; ++j) {
+    const double a = t0 + static_cast<double>(j) * window_length;
+    const double b = t0 + static_cast<double>(j + 1) * window_length;
+    if (b > t_last + 1e-9 * window_length) break;
+    // Closed window [a, b], widened by the same slack so that a boundary sample is not lost to rounding.
+    const double slack = 1e-9 * window_length;
+    out.push_back(Se3TrackingMneOf(log, TimeWindow::Between(a - (j == 0 ? 0.0 : slack), b + slack)));
+  }
+  if (out.empty()) {
+    throw Error("metrics: no complete MNE window of " + Fmt(window_length) + " s fits into the selected samples [" +
+                Fmt(t0) + ", " + Fmt(t_last) + "] s");
+  }
+  return out;
+}
+
+double StateMae::Of(std::string_view state) const {
+  for (std::size_t i = 0; i < kStates.size(); ++i) {
+    if (kStates[i] == state) return mae[i];
+  }
+  throw Error("metrics: unknown model-match state '" + std::string(state) + "'; use phi theta u v w p q r");
+}
+
+StateMae ModelMatchMae(const sim::Log& simulated, const sim::Log& actual, const TimeWindow& window) {
+  const char* purpose = "the model-match MAE (seed 000 Sec. III-B)";
+  const SampleRange r = SelectWindow(simulated, window);
+  const auto& ts = simulated.column("t");
+  const auto& ta = RequireColumn(actual, "t", purpose);
+  if (ta.size() < 2) throw Error("metrics: the actual log needs at least two samples to be interpolated");
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    if (!std::isfinite(ta[k])) throw Error("metrics: actual log time t is not finite at row " + std::to_string(k));
+    if (k > 0 && !(ta[k] > ta[k - 1])) {
+      throw Error("metrics: actual log time t is not increasing at row " + std::to_string(k) + " (" + Fmt(ta[k - 1]) +
+                  " -> " + Fmt(ta[k]) + " s)");
+    }
+  }
+  const double tol = 1e-9 * std::max(1.0, std::abs(ta.back()));
+  if (ts[r.begin] < ta.front() - tol || ts[r.end - 1] > ta.back() + tol) {
+    throw Error("metrics: the actual log spans [" + Fmt(ta.front()) + ", " + Fmt(ta.back()) +
+                "] s but the simulated samples to compare span [" + Fmt(ts[r.begin]) + ", " + Fmt(ts[r.end - 1]) + "] s");
+  }
+  const auto t = Slice(ts, r);
+  const double T = RequireDuration(t, purpose);
+  StateMae out;
+  std::vector<double> err(r.size());
+  for (std::size_t i = 0; i < StateMae::kStates.size(); ++i) {
+    const std::string name(StateMae::kStates[i]);
+    const auto& s = RequireColumn(simulated, name, purpose);
+    const auto& a = RequireColumn(actual, name, purpose);
+    const bool angle = i < 2;
+    std::size_t j = 0;  // actual interval [ta[j], ta[j+1]] containing the sample (t is non-decreasing)
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const double tk = t[k];
+      while (j + 2 < ta.size() && ta[j + 1] < tk) ++j;
+      const double w = std::clamp((tk - ta[j]) / (ta[j + 1] - ta[j]), 0.0, 1.0);
+      // Angles: interpolate along the wrapped difference so that a +-pi crossing is not smeared.
+      const double a_k = angle ? a[j] + w * math::WrapAngle(a[j + 1] - a[j]) : a[j] + w * (a[j + 1] - a[j]);
+      const double d = s[r.begin + k] - a_k;
+      err[k] = std::abs(angle ? math::WrapAngle(d) : d);
+    }
+    out.mae[i] = TrapezoidIntegral(t, err) / T;
+  }
+  return out;
 }
 
 }  // namespace uvtrack::metrics

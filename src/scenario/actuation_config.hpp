@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -31,6 +32,8 @@ struct ThrusterConfig {
   Vector3 direction = Vector3::UnitX();
   double min = 0.0;
   double max = 0.0;
+  std::optional<double> thrust_coefficient;  ///< k of this thruster, N s^2/rad^2 (propeller_speed)
+  std::optional<double> reversal_threshold;  ///< N; overrides the actuation-wide value
   template <class A>
   void Serialize(A* a) {
     a->Visit("name", &name, kRequired);
@@ -38,6 +41,8 @@ struct ThrusterConfig {
     a->Visit("direction", &direction, kRequired);
     a->Visit("min", &min, kRequired);
     a->Visit("max", &max, kRequired);
+    a->Visit("thrust_coefficient", &thrust_coefficient);
+    a->Visit("reversal_threshold", &reversal_threshold);
   }
 };
 
@@ -50,6 +55,8 @@ struct ThrustersConfig {
   std::string dynamics = "none";
   double time_constant = 0.0;
   double deadband = 0.0;
+  double thrust_coefficient = 0.0;  ///< default k, N s^2/rad^2 (propeller_speed)
+  double reversal_threshold = 0.0;  ///< N; 0 = no reversal stiction
   template <class A>
   void Serialize(A* a) {
     a->Visit("thrusters", &thrusters, kRequired);
@@ -58,6 +65,8 @@ struct ThrustersConfig {
     a->Visit("dynamics", &dynamics);
     a->Visit("time_constant", &time_constant);
     a->Visit("deadband", &deadband);
+    a->Visit("thrust_coefficient", &thrust_coefficient);
+    a->Visit("reversal_threshold", &reversal_threshold);
   }
 };
 

@@ -55,6 +55,12 @@ std::shared_ptr<const actuation::Actuation> BuildThrusters(const ThrustersConfig
     const std::string tp = path + ".thrusters[" + std::to_string(i) + "]";
     if (!(t.min < t.max)) map.Fail(tp, "inverted thrust limits: min must be < max");
     if (t.direction.norm() == 0.0) map.Fail(tp + ".direction", "direction must be a non-zero vector");
+    if (t.thrust_coefficient && !(*t.thrust_coefficient > 0.0)) {
+      map.Fail(tp + ".thrust_coefficient", "the thrust coefficient k (f = k w|w|) must be > 0 N s^2/rad^2");
+    }
+    if (t.reversal_threshold && !(*t.reversal_threshold >= 0.0)) {
+      map.Fail(tp + ".reversal_threshold", "the reversal threshold must be >= 0 N (0 = no reversal stiction)");
+    }
     p.thrusters.push_back(s);
   }
   if (c.saturation == "clip") {
@@ -71,12 +77,41 @@ std::shared_ptr<const actuation::Actuation> BuildThrusters(const ThrustersConfig
   } else if (c.dynamics == "first_order") {
     p.dynamics = actuation::ThrusterParams::Dynamics::kFirstOrder;
     if (!(c.time_constant > 0.0)) map.Fail(path + ".time_constant", "first_order dynamics need time_constant > 0 s");
+  } else if (c.dynamics == "propeller_speed") {
+    p.dynamics = actuation::ThrusterParams::Dynamics::kPropellerSpeed;
+    if (!(c.time_constant > 0.0)) {
+      map.Fail(path + ".time_constant", "propeller_speed dynamics need time_constant > 0 s (the propeller-speed lag)");
+    }
+    if (!(c.thrust_coefficient > 0.0)) {
+      for (std::size_t i = 0; i < c.thrusters.size(); ++i) {
+        if (!c.thrusters[i].thrust_coefficient) {
+          map.Fail(path + ".thrust_coefficient", "propeller_speed dynamics need thrust_coefficient > 0 N s^2/rad^2 "
+                   "(f = k w|w|), here or on every thruster (thrusters[" + std::to_string(i) + "] has none)");
+        }
+      }
+    }
   } else {
-    map.Fail(path + ".dynamics", "unknown dynamics '" + c.dynamics + "'; use none or first_order");
+    map.Fail(path + ".dynamics", "unknown dynamics '" + c.dynamics + "'; use none, first_order or propeller_speed");
   }
   p.time_constant = c.time_constant;
   p.deadband = c.deadband;
+  p.thrust_coefficient = c.thrust_coefficient;
+  p.reversal_threshold = c.reversal_threshold;
+  // Per-thruster values: when any thruster has its own, every thruster gets an entry (own or default).
+  bool any_k = false, any_rev = false;
+  for (const auto& t : c.thrusters) {
+    any_k = any_k || t.thrust_coefficient.has_value();
+    any_rev = any_rev || t.reversal_threshold.has_value();
+  }
+  for (const auto& t : c.thrusters) {
+    if (any_k) p.thrust_coefficients.push_back(t.thrust_coefficient.value_or(c.thrust_coefficient));
+    if (any_rev) p.reversal_thresholds.push_back(t.reversal_threshold.value_or(c.reversal_threshold));
+  }
   if (c.deadband < 0.0) map.Fail(path + ".deadband", "deadband must be >= 0 N");
+  if (!(c.thrust_coefficient >= 0.0)) map.Fail(path + ".thrust_coefficient", "thrust_coefficient must be >= 0 N s^2/rad^2");
+  if (!(c.reversal_threshold >= 0.0)) {
+    map.Fail(path + ".reversal_threshold", "the reversal threshold must be >= 0 N (0 = no reversal stiction)");
+  }
   try {
     return std::make_shared<actuation::ThrusterActuation>(p);
   } catch (const Error& e) {

@@ -96,6 +96,34 @@ ParsedVehicle ParseVehicleNode(const YAML::Node& node, const FileAttribution& fi
   return pv;
 }
 
+/// Resolves `actuation_file`: a path (relative to the scenario folder) or a name looked up as
+/// <data>/vehicles/actuation/NAME.yaml.
+fs::path ResolveActuationFile(const std::string& name_or_path, const fs::path& base_dir) {
+  if (LooksLikePath(name_or_path)) {
+    fs::path p(name_or_path);
+    if (p.is_relative()) p = base_dir / p;
+    if (!fs::exists(p)) throw Error("actuation file '" + p.string() + "' does not exist");
+    return p;
+  }
+  std::string known;
+  for (const auto& d : DataSearchPath()) {
+    const fs::path p = d / "vehicles" / "actuation" / (name_or_path + ".yaml");
+    if (fs::exists(p)) return p;
+    std::error_code ec;
+    const fs::path dir = d / "vehicles" / "actuation";
+    if (known.empty() && fs::is_directory(dir, ec)) {
+      std::vector<std::string> names;
+      for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+      }
+      std::sort(names.begin(), names.end());
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    }
+  }
+  throw Error("unknown actuation file '" + name_or_path + "'; shipped actuation files (vehicles/actuation/): " +
+              (known.empty() ? "(none found)" : known) + " (or give a path to a file)");
+}
+
 /// Scales a symmetric matrix as D A D with D = diag(sqrt(f)) (keeps definiteness).
 void ScaleSymmetric(Matrix6* A, const Vector6& f) {
   for (int i = 0; i < 6; ++i)
@@ -403,7 +431,44 @@ std::shared_ptr<Scenario::Impl> LoadImpl(YAML::Node root, const std::string& lab
   }
 
   // ---- actuation ----
-  if (cfg.actuation) {
+  const bool has_overrides = cfg.actuation_overrides.IsDefined() && !cfg.actuation_overrides.IsNull();
+  if (cfg.actuation && cfg.actuation_file) {
+    map.Fail("actuation_file", "give either 'actuation' (inline) or 'actuation_file', not both");
+  }
+  if (has_overrides && !cfg.actuation_file) {
+    map.Fail("actuation_overrides", "actuation_overrides modify an 'actuation_file'; without one, edit 'actuation' directly");
+  }
+  if (cfg.actuation_file) {
+    fs::path af;
+    try {
+      af = ResolveActuationFile(*cfg.actuation_file, base_dir);
+    } catch (const Error& e) {
+      map.Fail("actuation_file", e.what());
+    }
+    YAML::Node anode = LoadYamlFile(af.string());
+    FileAttribution afiles{af.string(), "", {}};
+    if (has_overrides) {
+      if (!cfg.actuation_overrides.IsMap()) map.Fail("actuation_overrides", "expected a mapping of actuation keys");
+      if (!anode.IsMap() || !anode["actuation"].IsMap()) {
+        map.Fail("actuation_file", af.string() + " has no 'actuation' mapping to override");
+      }
+      YAML::Node target = anode["actuation"];
+      std::vector<std::string> paths;
+      DeepMerge(&target, cfg.actuation_overrides, "", &paths);
+      for (const auto& p : paths) afiles.prefix_file["actuation." + p] = {label, "actuation_overrides."};
+    }
+    SourceMap amap;
+    amap.Record("", {af.string(), 1, 1, ""});
+    YamlReader areader(YAML::Node(), "", &afiles, &amap);
+    if (!anode.IsMap()) areader.Fail(anode, "", "an actuation file must be a mapping (name, description, provenance, actuation)");
+    ActuationFileConfig afc;
+    areader.Read(anode, "", &afc);
+    for (const auto& [key, src] : afc.provenance) {
+      if (src.empty()) amap.Fail("provenance." + key, "empty source");
+    }
+    impl->actuation = BuildActuation(afc.actuation, *s.control_period, amap, "actuation");
+    impl->actuation_config = afc.actuation;
+  } else if (cfg.actuation) {
     impl->actuation = BuildActuation(*cfg.actuation, *s.control_period, map, "actuation");
     impl->actuation_config = *cfg.actuation;
   } else if (pv.default_actuation) {
@@ -414,6 +479,15 @@ std::shared_ptr<Scenario::Impl> LoadImpl(YAML::Node root, const std::string& lab
     impl->actuation = BuildActuation(gf, *s.control_period, map, "actuation");
     impl->actuation_config = gf;
   }
+  // ---- sensors ----
+  try {
+    impl->sim.sensors = cfg.sensors.ToParams();
+    const sensors::SensorSuite check(impl->sim.sensors);
+    (void)check;
+  } catch (const Error& e) {
+    map.Fail("sensors", e.what());
+  }
+
   const DofMask locked = impl->plant.locked;
   const DofMask act = impl->actuation->actuated();
   if ((act.bits & ~locked.bits) == 0) {
@@ -556,6 +630,8 @@ RunSetup Scenario::Build(std::size_t i) const {
 std::string Scenario::ResolvedYaml() const {
   ScenarioConfig cfg = impl_->config;
   cfg.actuation = impl_->actuation_config;
+  cfg.actuation_file.reset();  // the effective actuation is written inline
+  cfg.actuation_overrides = YAML::Node();
   VehicleConfig v = impl_->vehicle_config;
   v.actuation.reset();  // the effective actuation is written at top level
   if (!cfg.locked_dofs.empty()) {
@@ -568,6 +644,7 @@ std::string Scenario::ResolvedYaml() const {
   cfg.vehicle_overrides = YAML::Node();
   YAML::Node root = YamlWriter::ToNode(cfg);
   root.remove("vehicle_overrides");
+  root.remove("actuation_overrides");
   if (root["locked_dofs"] && root["locked_dofs"].size() == 0) root.remove("locked_dofs");
   std::string header =
       "# Fully resolved scenario written by uvtrack: vehicle inlined (nominal, as described), every\n"
@@ -594,7 +671,18 @@ std::vector<std::string> Scenario::EffectSummary() const {
     if (impl_->plant.locked.has(i)) locks += (locks.empty() ? "" : ", ") + std::string(kDofNames[i]);
   }
   out.push_back("locked DOFs: " + (locks.empty() ? std::string("none") : locks));
-  out.push_back("actuation: " + std::string(impl_->actuation->type()));
+  out.push_back("actuation: " + std::string(impl_->actuation->type()) +
+                (c.actuation_file ? " (from actuation_file " + *c.actuation_file + ")" : std::string()));
+  if (c.sensors.enabled) {
+    const auto& sp = impl_->sim.sensors;
+    std::ostringstream os;
+    os << "sensors: on (attitude " << sp.attitude.rate << " Hz, angular rate " << sp.angular_rate.rate
+       << " Hz, linear velocity " << sp.linear_velocity.rate << " Hz, position " << sp.position.rate
+       << " Hz; seeded noise)";
+    out.push_back(os.str());
+  } else {
+    out.push_back("sensors: off (controller sees the true state)");
+  }
   out.push_back("current: " + std::string(impl_->environment->current().type()));
   out.push_back("disturbances: " + (c.environment.disturbances.empty()
                                         ? std::string("none")

@@ -10,6 +10,7 @@
 #include "scenario/archive.hpp"
 #include "scenario/controller_config.hpp"
 #include "scenario/reference_config.hpp"
+#include "uvtrack/sensors/sensors.hpp"
 
 namespace uvtrack::scenario {
 
@@ -179,6 +180,97 @@ struct MetricsSectionConfig {
   }
 };
 
+// ---- sensors (docs/simulation.md §4); defaults = seed paper 000 §III-A ----
+
+struct AttitudeSensorConfig {
+  using IsConfigStruct = void;
+  sensors::AttitudeSensorParams p;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("rate", &p.rate);
+    a->Visit("sigma_roll", &p.sigma_roll);
+    a->Visit("sigma_pitch", &p.sigma_pitch);
+    a->Visit("sigma_heading", &p.sigma_heading);
+  }
+};
+
+struct AngularRateSensorConfig {
+  using IsConfigStruct = void;
+  sensors::AngularRateSensorParams p;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("rate", &p.rate);
+    a->Visit("sigma", &p.sigma);
+  }
+};
+
+struct LinearVelocitySensorConfig {
+  using IsConfigStruct = void;
+  sensors::LinearVelocitySensorParams p;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("rate", &p.rate);
+    a->Visit("relative_sigma", &p.relative_sigma);
+    a->Visit("bias", &p.bias);
+  }
+};
+
+struct PositionSensorConfig {
+  using IsConfigStruct = void;
+  sensors::PositionSensorParams p;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("rate", &p.rate);
+    a->Visit("sigma_horizontal", &p.sigma_horizontal);
+    a->Visit("sigma_depth", &p.sigma_depth);
+  }
+};
+
+struct SensorsConfig {
+  using IsConfigStruct = void;
+  bool enabled = false;
+  AttitudeSensorConfig attitude;
+  AngularRateSensorConfig angular_rate;
+  LinearVelocitySensorConfig linear_velocity;
+  PositionSensorConfig position;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("attitude", &attitude);
+    a->Visit("angular_rate", &angular_rate);
+    a->Visit("linear_velocity", &linear_velocity);
+    a->Visit("position", &position);
+  }
+  sensors::SensorParams ToParams() const {
+    sensors::SensorParams s;
+    s.enabled = enabled;
+    s.attitude = attitude.p;
+    s.angular_rate = angular_rate.p;
+    s.linear_velocity = linear_velocity.p;
+    s.position = position.p;
+    return s;
+  }
+};
+
+/// An actuation file (`actuation_file:` of a scenario): a named actuation layout with its own
+/// provenance, e.g. vehicles/actuation/jhu_rov_thrusters.yaml.
+struct ActuationFileConfig {
+  using IsConfigStruct = void;
+  std::string name;
+  std::string description;
+  std::string vehicle;  ///< the vehicle the layout was written for (informational)
+  std::map<std::string, std::string> provenance;
+  ActuationConfig actuation;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("name", &name, kRequired);
+    a->Visit("description", &description, kRequired);
+    a->Visit("vehicle", &vehicle);
+    a->Visit("provenance", &provenance, kRequired);
+    a->Visit("actuation", &actuation, kRequired);
+  }
+};
+
 struct ControllerEntryConfig {
   using IsConfigStruct = void;
   std::string name;
@@ -200,6 +292,9 @@ struct ScenarioConfig {
   std::optional<PerturbationConfig> perturbation;
   EnvironmentConfig environment;
   std::optional<ActuationConfig> actuation;
+  std::optional<std::string> actuation_file;  ///< a name in <data>/vehicles/actuation/ or a path
+  YAML::Node actuation_overrides;             ///< partial actuation mapping merged into the file's
+  SensorsConfig sensors;
   ReferenceConfig reference;
   std::vector<ControllerEntryConfig> controllers;
   SimulationSectionConfig simulation;
@@ -216,6 +311,9 @@ struct ScenarioConfig {
     a->Visit("perturbation", &perturbation);
     a->Visit("environment", &environment);
     a->Visit("actuation", &actuation);
+    a->Visit("actuation_file", &actuation_file);
+    a->Visit("actuation_overrides", &actuation_overrides);
+    a->Visit("sensors", &sensors);
     a->Visit("reference", &reference, kRequired);
     a->Visit("controllers", &controllers, kRequired);
     a->Visit("simulation", &simulation, kRequired);

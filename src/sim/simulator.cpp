@@ -83,7 +83,11 @@ void Plant::Derivative(double t, const Eigen::VectorXd& x, const actuation::Actu
 
 Simulator::Simulator(std::shared_ptr<const Plant> plant, std::shared_ptr<const reference::ReferenceGenerator> reference,
                      std::shared_ptr<const control::Controller> controller, SimulationConfig config)
-    : plant_(std::move(plant)), reference_(std::move(reference)), controller_(std::move(controller)), config_(config) {
+    : plant_(std::move(plant)),
+      reference_(std::move(reference)),
+      controller_(std::move(controller)),
+      config_(config),
+      sensors_(config.sensors) {
   if (!plant_ || !reference_ || !controller_) throw Error("simulator needs a plant, a reference and a controller");
   if (!(config_.dt > 0.0) || !std::isfinite(config_.dt)) throw Error("simulation dt must be > 0");
   if (!(config_.duration > 0.0) || !std::isfinite(config_.duration)) throw Error("simulation duration must be > 0");
@@ -130,6 +134,8 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
   auto env_state = plant.environment().CreateState(seed);
   auto ref_state = reference_->CreateState();
   auto ctrl_state = controller_->CreateState();
+  const bool sensing = sensors_.enabled();
+  std::unique_ptr<sensors::SensorState> sensor_state = sensing ? sensors_.CreateState(seed) : nullptr;
 
   // ---- log columns ----
   // Columns are laid out on a fresh log; a reused result with the same columns keeps its memory.
@@ -185,6 +191,14 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
   const auto& tel_names = controller_->telemetry_names();
   const int c_tel = fresh.num_columns();
   for (const auto& name : tel_names) fresh.AddColumn("tel." + name);
+  int c_meas = -1;
+  if (sensing) {
+    for (int i = 0; i < 6; ++i) {
+      const int c = fresh.AddColumn("meas." + std::string(kEtaNames[i]));
+      if (i == 0) c_meas = c;
+    }
+    for (int i = 0; i < 6; ++i) fresh.AddColumn("meas." + std::string(kNuNames[i]));
+  }
   const int c_ns = fresh.AddColumn("compute_ns", /*deterministic=*/false);
   if (result_ptr->log.names() == fresh.names()) {
     result_ptr->log.ClearRows();
@@ -226,7 +240,9 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
       meas.q_NB = q;
       meas.R_NB = q.toRotationMatrix();
       // Euler angles only where they are read: controller, log, or the locked-rotation guard.
-      if (control_due || log_due || HasLockedRotation(locked)) meas.rpy = math::EulerFromRotation(meas.R_NB);
+      if (control_due || log_due || sensing || HasLockedRotation(locked)) {
+        meas.rpy = math::EulerFromRotation(meas.R_NB);
+      }
       meas.nu = x.segment<6>(kNu);
     }
     // ---- divergence ----
@@ -252,11 +268,15 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
     }
     if (result.status != RunStatus::kReachedEnd) break;
 
+    // ---- sensors: sample the true state on each group's grid, hold in between ----
+    if (sensing) sensors_.Sample(t, sensors::TrueState{meas.p_N, meas.rpy, meas.nu}, sensor_state.get());
+    const control::MeasuredState& sensed = sensing ? sensor_state->held : meas;
+
     // ---- control (zero-order hold) ----
     if (control_due) {
-      reference_->Update(t, meas.p_N, &ref_state);
+      reference_->Update(t, sensed.p_N, &ref_state);
       reference_->Sample(t, ref_state, &ref);
-      control::ControlInput in{t, &meas, &ref};
+      control::ControlInput in{t, &sensed, &ref};
       out.tau.setZero();  // a controller that skips unactuated entries cannot leave stale values
       const auto t0 = std::chrono::steady_clock::now();
       controller_->Compute(in, ctrl_state.get(), &out);
@@ -305,6 +325,13 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
       log.Set(row, c_sat, act_state->saturated ? 1.0 : 0.0);
       log.Set(row, c_stage, ref_row.stage);
       for (std::size_t i = 0; i < telemetry.size(); ++i) log.Set(row, c_tel + static_cast<int>(i), telemetry[i]);
+      if (sensing) {
+        const Vector6 eta_m = sensed.eta();
+        for (int i = 0; i < 6; ++i) {
+          log.Set(row, c_meas + i, eta_m[i]);
+          log.Set(row, c_meas + 6 + i, sensed.nu[i]);
+        }
+      }
       log.Set(row, c_ns, compute_ns);
     }
     if (k >= n_steps_) break;

@@ -117,9 +117,23 @@ ActuationCase FromThrusters(ThrusterParams p) {
     c.channel_min.push_back(t.f_min);
     c.channel_max.push_back(t.f_max);
     // First-order lag: |f_dot| <= (f_max - f_min) / T_f, and the simulator step adds nothing more.
-    c.channel_step_max.push_back(p.dynamics == ThrusterParams::Dynamics::kFirstOrder
-                                     ? (t.f_max - t.f_min) / p.time_constant * kControlPeriod
-                                     : kInf);
+    double step = kInf;
+    if (p.dynamics == ThrusterParams::Dynamics::kFirstOrder) {
+      step = (t.f_max - t.f_min) / p.time_constant * kControlPeriod;
+    } else if (p.dynamics == ThrusterParams::Dynamics::kPropellerSpeed) {
+      // f = k w|w| with |w|, |w_c| <= w_max = sqrt(F / k), F = max(f_max, -f_min):
+      // |f_dot| = 2 k |w| |w_c - w| / T <= 4 F / T.
+      step = 4.0 * std::max(t.f_max, -t.f_min) / p.time_constant * kControlPeriod;
+    }
+    c.channel_step_max.push_back(step);
+  }
+  if (a->has_command_channels()) {
+    // "<name>.cmd": the held allocated command, inside the box, free to jump at each sample.
+    for (const auto& t : a->params().thrusters) {
+      c.channel_min.push_back(t.f_min);
+      c.channel_max.push_back(t.f_max);
+      c.channel_step_max.push_back(kInf);
+    }
   }
   const ThrusterActuation::ConfigurationMatrix T = a->configuration_matrix();
   const int n = a->num_thrusters();
@@ -131,7 +145,8 @@ ActuationCase FromThrusters(ThrusterParams p) {
   // The deadband changes each thrust by less than `deadband`: |d tau_j| < deadband * sum_i |T_ji|.
   c.feasible_tolerance = p.deadband * T.cwiseAbs().rowwise().sum();
   // First-order lag: 40 time constants leave e^-40 ~ 4e-18 of a step.
-  c.settle_time = (p.dynamics == ThrusterParams::Dynamics::kFirstOrder ? 40.0 * p.time_constant : 0.0) +
+  // Propeller speed: the speed error decays as e^-t/T, the thrust error with it (f is smooth in w).
+  c.settle_time = (p.dynamics != ThrusterParams::Dynamics::kNone ? 40.0 * p.time_constant : 0.0) +
                   2 * kControlPeriod;
   c.tau_limits_are_hard = false;  // the thrust box is the hard limit; T*box reaches beyond tau_min/max
   c.actuation = std::move(a);
@@ -163,6 +178,24 @@ ActuationCase BlueRov2RedistributeFirstOrder() {
   ThrusterParams p = BlueRov2Heavy(ThrusterParams::Saturation::kRedistribute);
   p.dynamics = ThrusterParams::Dynamics::kFirstOrder;
   p.time_constant = 0.076;  // dominant T200 time constant, vehicles.md §4.2
+  return FromThrusters(p);
+}
+
+// The assumed JHU ROV layout (vehicles/actuation/jhu_rov_thrusters.yaml, docs/vehicles/jhu_rov.md
+// §6) with propeller-speed dynamics f = k w|w| (seed 000 §III-A), k = 0.011 N s^2/rad^2,
+// T = 0.1 s, no reversal stiction (the gate would keep small feasible thrusts at zero).
+ActuationCase JhuRovPropellerSpeed() {
+  ThrusterParams p;
+  p.thrusters.push_back({"surge_port", {-0.4, -0.3, 0.0}, {1, 0, 0}, -250, 250, 1.0});
+  p.thrusters.push_back({"surge_stbd", {-0.4, 0.3, 0.0}, {1, 0, 0}, -250, 250, 1.0});
+  p.thrusters.push_back({"vert_fore", {0.45, 0.0, 0.0}, {0, 0, 1}, -250, 250, 1.0});
+  p.thrusters.push_back({"vert_aft", {-0.45, 0.0, 0.0}, {0, 0, 1}, -250, 250, 1.0});
+  p.thrusters.push_back({"lat_upper", {0.0, 0.0, -0.25}, {0, 1, 0}, -250, 250, 1.0});
+  p.thrusters.push_back({"lat_lower", {0.0, 0.0, 0.25}, {0, 1, 0}, -250, 250, 1.0});
+  p.saturation = ThrusterParams::Saturation::kScale;
+  p.dynamics = ThrusterParams::Dynamics::kPropellerSpeed;
+  p.time_constant = 0.1;
+  p.thrust_coefficient = 0.011;
   return FromThrusters(p);
 }
 
@@ -209,6 +242,7 @@ const CaseFactory kCases[] = {
     {"BlueRov2RedistributeFirstOrder", &BlueRov2RedistributeFirstOrder},
     {"SixThrusterRovScale", &SixThrusterRovScale},
     {"ThreeThrusterUnderactuatedDeadband", &ThreeThrusterUnderactuatedDeadband},
+    {"JhuRovPropellerSpeed", &JhuRovPropellerSpeed},
 };
 
 // Drives one actuation state the way the simulator does: SetCommand at each controller sample

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -521,6 +522,155 @@ TEST(MetricsStandard, OptionErrorsAndMissingColumns) {
   const auto t = Times(11, 0.1);
   const auto only_pos = OneColumnLog(t, "err.pos", std::vector<double>(t.size(), 1.0));
   ExpectErrorContains([&] { ComputeStandardMetrics(only_pos); }, "no column 'err.att'");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Seed 000: exponential-coordinate MNE (eqs. (2)-(4)) and model-match MAE (Sec. III-B).
+
+/// A pose/velocity log for the SE(3) metrics: every column constant except those given by `set`.
+sim::Log PoseLog(const std::vector<double>& t, const std::function<void(std::size_t, std::vector<std::vector<double>>*,
+                                                                        const std::vector<std::string>&)>& set,
+                 bool with_quaternion) {
+  std::vector<std::string> names = {"t"};
+  for (const char* n : {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"}) {
+    names.push_back(n);
+    names.push_back(std::string("ref.") + n);
+  }
+  std::vector<std::vector<double>> cols(names.size(), std::vector<double>(t.size(), 0.0));
+  cols[0] = t;
+  for (std::size_t k = 0; k < t.size(); ++k) set(k, &cols, names);
+  if (with_quaternion) {
+    auto col = [&](const std::string& n) -> std::vector<double>& {
+      return cols[std::find(names.begin(), names.end(), n) - names.begin()];
+    };
+    std::vector<double> qw(t.size()), qx(t.size()), qy(t.size()), qz(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      // Hamilton quaternion of Euler zyx angles (phi, theta, psi).
+      const double cr = std::cos(col("phi")[k] / 2), sr = std::sin(col("phi")[k] / 2);
+      const double cp = std::cos(col("theta")[k] / 2), sp = std::sin(col("theta")[k] / 2);
+      const double cy = std::cos(col("psi")[k] / 2), sy = std::sin(col("psi")[k] / 2);
+      qw[k] = cr * cp * cy + sr * sp * sy;
+      qx[k] = sr * cp * cy - cr * sp * sy;
+      qy[k] = cr * sp * cy + sr * cp * sy;
+      qz[k] = cr * cp * sy - sr * sp * cy;
+    }
+    names.insert(names.end(), {"qw", "qx", "qy", "qz"});
+    cols.push_back(qw);
+    cols.push_back(qx);
+    cols.push_back(qy);
+    cols.push_back(qz);
+  }
+  return sim::Log::FromColumns(names, cols);
+}
+
+void SetCol(std::vector<std::vector<double>>* cols, const std::vector<std::string>& names, const std::string& n,
+            std::size_t k, double v) {
+  (*cols)[std::find(names.begin(), names.end(), n) - names.begin()][k] = v;
+}
+
+TEST(Se3Metrics, PositionErrorOfPureTranslationAndPureRotation) {
+  const auto t = Times(11, 0.5);
+  for (bool quat : {false, true}) {
+    // Translation only (R_a = R_d = I): dpsi = [p_a - p_d; 0], |dpsi| = |(0.3, 0.4, 0)| = 0.5.
+    const auto a = PoseLog(t, [](std::size_t k, auto* c, const auto& n) {
+      SetCol(c, n, "x", k, 1.3);
+      SetCol(c, n, "ref.x", k, 1.0);
+      SetCol(c, n, "y", k, -0.6);
+      SetCol(c, n, "ref.y", k, -1.0);
+    }, quat);
+    EXPECT_NEAR(Se3TrackingMneOf(a).position_mne, 0.5, 1e-12);
+    EXPECT_NEAR(Se3TrackingMneOf(a).velocity_mne, 0.0, 1e-15);
+    // Rotation about z by alpha plus a translation d along z (p parallel to w, so
+    // J_l^-1(w) p = p): dpsi = (0, 0, d, 0, 0, alpha), |dpsi| = sqrt(d^2 + alpha^2).
+    const double d = 0.3, alpha = 0.4;
+    const auto b = PoseLog(t, [&](std::size_t k, auto* c, const auto& n) {
+      SetCol(c, n, "z", k, 2.0 + d);
+      SetCol(c, n, "ref.z", k, 2.0);
+      SetCol(c, n, "psi", k, 1.0 + alpha);
+      SetCol(c, n, "ref.psi", k, 1.0);
+    }, quat);
+    EXPECT_NEAR(Se3TrackingMneOf(b).position_mne, std::hypot(d, alpha), 1e-12) << "quaternion " << quat;
+  }
+}
+
+TEST(Se3Metrics, VelocityErrorComparesInTheActualFrame) {
+  // Actual yawed by alpha w.r.t. the desired pose: ^a v_d = Ad_{dH^-1} ^d v_d = R_z(alpha)^T v_d
+  // for dH = [R_z(alpha) 0; 0 1]. An actual velocity equal to that has dv = 0; a surge excess of
+  // 0.2 m/s on top of it gives |dv| = 0.2.
+  const double alpha = 0.5;
+  const auto t = Times(5, 1.0);
+  for (double extra : {0.0, 0.2}) {
+    const auto log = PoseLog(t, [&](std::size_t k, auto* c, const auto& n) {
+      SetCol(c, n, "psi", k, alpha);
+      SetCol(c, n, "ref.u", k, 1.0);
+      SetCol(c, n, "ref.r", k, 0.1);
+      SetCol(c, n, "u", k, std::cos(alpha) + extra);
+      SetCol(c, n, "v", k, -std::sin(alpha));
+      SetCol(c, n, "r", k, 0.1);
+    }, true);
+    EXPECT_NEAR(Se3TrackingMneOf(log).velocity_mne, extra, 1e-12);
+    EXPECT_NEAR(Se3TrackingMneOf(log).position_mne, alpha, 1e-12);
+  }
+}
+
+TEST(Se3Metrics, MneIsATimeAverageAndConsecutiveWindowsSplitTheLog) {
+  // |dpsi(t)| = t (x error) and |dv(t)| = 2 t on [0, 10] s, h = 0.5 s: the trapezoid is exact for
+  // linear signals, so the MNE over [a, b] is (a + b) / 2 and (a + b).
+  const auto t = Times(21, 0.5);
+  const auto log = PoseLog(t, [&](std::size_t k, auto* c, const auto& n) {
+    SetCol(c, n, "x", k, t[k]);
+    SetCol(c, n, "u", k, 2.0 * t[k]);
+  }, false);
+  const Se3TrackingMne all = Se3TrackingMneOf(log);
+  EXPECT_NEAR(all.position_mne, 5.0, 1e-12);
+  EXPECT_NEAR(all.velocity_mne, 10.0, 1e-12);
+  const auto w = Se3TrackingMneWindows(log, 4.0);
+  ASSERT_EQ(w.size(), 2u);  // [0, 4], [4, 8]; [8, 12] is incomplete
+  EXPECT_EQ(w[0].t_from, 0.0);
+  EXPECT_EQ(w[0].t_to, 4.0);
+  EXPECT_EQ(w[1].t_from, 4.0);
+  EXPECT_EQ(w[1].t_to, 8.0);
+  EXPECT_NEAR(w[0].position_mne, 2.0, 1e-12);
+  EXPECT_NEAR(w[1].position_mne, 6.0, 1e-12);
+  EXPECT_NEAR(w[1].velocity_mne, 12.0, 1e-12);
+  // A span restricts where the windows start; 5 s windows fit exactly twice into [0, 10].
+  EXPECT_EQ(Se3TrackingMneWindows(log, 5.0).size(), 2u);
+  const auto w2 = Se3TrackingMneWindows(log, 3.0, TimeWindow::After(1.0));
+  ASSERT_EQ(w2.size(), 3u);
+  EXPECT_NEAR(w2[2].position_mne, 8.5, 1e-12);  // [7, 10]
+  ExpectErrorContains([&] { Se3TrackingMneWindows(log, 20.0); }, "no complete MNE window of 20 s");
+  ExpectErrorContains([&] { Se3TrackingMneWindows(log, 0.0); }, "window length must be a positive");
+  ExpectErrorContains([&] { Se3TrackingMneOf(OneColumnLog(t, "x", t)); }, "no column 'ref.x'");
+}
+
+TEST(ModelMatchMae, MeanAbsoluteErrorPerStateWithInterpolationAndWrappedAngles) {
+  // Simulated on a 0.1 s grid, "actual" on a 0.25 s grid; all signals linear in t, so linear
+  // interpolation is exact and each MAE equals the constant offset.
+  const auto ts = Times(101, 0.1);   // [0, 10]
+  const auto ta = Times(41, 0.25);   // [0, 10]
+  const std::vector<std::string> names = {"t", "phi", "theta", "u", "v", "w", "p", "q", "r"};
+  const double offset[8] = {0.1, 0.02, 0.03, 0.04, 0.05, 0.006, 0.007, 0.008};
+  auto make = [&](const std::vector<double>& t, bool actual) {
+    std::vector<std::vector<double>> cols = {t};
+    for (int i = 0; i < 8; ++i) {
+      cols.push_back(Map(t, [&](double tt) {
+        // Roll near +-pi: the simulated phi is pi - 0.05 (constant), the actual crosses the
+        // wrap: -pi + 0.05 ... the wrapped difference is 0.1 in magnitude.
+        if (i == 0) return actual ? -kPi + 0.05 : kPi - 0.05;
+        return 0.1 * (i + 1) * tt + (actual ? offset[i] : 0.0);
+      }));
+    }
+    return sim::Log::FromColumns(names, cols);
+  };
+  const StateMae m = ModelMatchMae(make(ts, false), make(ta, true));
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(m.mae[i], offset[i], 1e-12) << StateMae::kStates[i];
+  EXPECT_EQ(m.Of("theta"), m.mae[1]);
+  ExpectErrorContains([&] { (void)m.Of("psi"); }, "unknown model-match state 'psi'");
+  // A window inside the actual span is fine; samples outside it are an error.
+  EXPECT_NEAR(ModelMatchMae(make(ts, false), make(ta, true), TimeWindow::Between(2.0, 3.0)).mae[2], 0.03, 1e-12);
+  const auto short_actual = make(Times(11, 0.25), true);  // [0, 2.5]
+  ExpectErrorContains([&] { ModelMatchMae(make(ts, false), short_actual); }, "the actual log spans [0, 2.5] s");
+  EXPECT_NEAR(ModelMatchMae(make(ts, false), short_actual, TimeWindow::Between(0.0, 2.5)).mae[3], 0.04, 1e-12);
 }
 
 }  // namespace

@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "test_utilities/alloc_counter.hpp"
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::actuation {
 namespace {
@@ -452,6 +454,397 @@ TEST(ThrusterActuation, OptionNamesMatchTheConfigurationSchema) {
   EXPECT_EQ(ToString(Saturation::kRedistribute), "redistribute");
   EXPECT_EQ(ToString(Dynamics::kNone), "none");
   EXPECT_EQ(ToString(Dynamics::kFirstOrder), "first_order");
+  EXPECT_EQ(ToString(Dynamics::kPropellerSpeed), "propeller_speed");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Propeller-speed dynamics and reversal stiction (seed 000 §III-A, Fig. 3).
+
+// One surge thruster at the origin: T = e_X, so the allocated thrust equals the commanded X.
+ThrusterParams OneSurgeThruster(Dynamics d, double k, double T, double reversal) {
+  ThrusterParams p;
+  p.thrusters.push_back(ThrusterSpec{"S", Vector3::Zero(), Vector3::UnitX(), -100.0, 100.0, 1.0});
+  p.dynamics = d;
+  p.time_constant = T;
+  p.thrust_coefficient = k;
+  p.reversal_threshold = reversal;
+  return p;
+}
+
+Vector6 SurgeCommand(double X) {
+  Vector6 tau = Vector6::Zero();
+  tau[0] = X;
+  return tau;
+}
+
+// Integrates the actuator states over [0, duration] with classic RK4 (step h) under the held command.
+void IntegrateActuator(const ThrusterActuation& a, const ActuationState& s, double duration, double h,
+                       Eigen::VectorXd* x) {
+  const int n = a.num_states();
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n);
+  Vector6 tau;
+  auto f = [&](const Eigen::VectorXd& xs, Eigen::VectorXd* xd) {
+    a.Evaluate(xs.data(), s, Vector6::Zero(), xd->data(), &tau, nullptr);
+  };
+  const long steps = std::lround(duration / h);
+  for (long k = 0; k < steps; ++k) {
+    f(*x, &k1);
+    f(*x + 0.5 * h * k1, &k2);
+    f(*x + 0.5 * h * k2, &k3);
+    f(*x + h * k3, &k4);
+    *x += (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+}
+
+/// Applied thrust and the two channels (applied, command) of thruster 0.
+struct Out1 {
+  double applied, channel, command;
+};
+Out1 Output(const ThrusterActuation& a, const ActuationState& s, const Eigen::VectorXd& x) {
+  Vector6 tau;
+  std::vector<double> ch(a.channel_names().size());
+  Eigen::VectorXd xd(std::max(1, a.num_states()));
+  a.Evaluate(x.data(), s, Vector6::Zero(), xd.data(), &tau, ch.data());
+  return {tau[0], ch[0], ch.size() > 1 ? ch[1] : std::numeric_limits<double>::quiet_NaN()};
+}
+
+TEST(ThrusterPropeller, ReversalGateFollowsTheDocumentedRules) {
+  int d = 0;
+  // From rest: below the threshold nothing happens, at the threshold the thruster engages.
+  EXPECT_EQ(ThrusterActuation::ReversalGate(4.99, 5.0, &d), 0.0);
+  EXPECT_EQ(d, 0);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(-4.99, 5.0, &d), 0.0);
+  EXPECT_EQ(d, 0);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(5.0, 5.0, &d), 5.0);
+  EXPECT_EQ(d, 1);
+  // Engaged: the same direction passes any size, zero keeps the direction.
+  EXPECT_EQ(ThrusterActuation::ReversalGate(0.5, 5.0, &d), 0.5);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(0.0, 5.0, &d), 0.0);
+  EXPECT_EQ(d, 1);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(0.1, 5.0, &d), 0.1);
+  // A small reverse command disengages (stuck at zero), a large one reverses at once.
+  EXPECT_EQ(ThrusterActuation::ReversalGate(-1.0, 5.0, &d), 0.0);
+  EXPECT_EQ(d, 0);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(1.0, 5.0, &d), 0.0);  // stuck also for the old direction
+  EXPECT_EQ(ThrusterActuation::ReversalGate(-7.0, 5.0, &d), -7.0);
+  EXPECT_EQ(d, -1);
+  EXPECT_EQ(ThrusterActuation::ReversalGate(6.0, 5.0, &d), 6.0);
+  EXPECT_EQ(d, 1);
+  // Threshold 0: the gate is transparent.
+  int d0 = 0;
+  for (double c : {0.0, 1e-12, -3.0, 2.0, -1e-9}) EXPECT_EQ(ThrusterActuation::ReversalGate(c, 0.0, &d0), c);
+}
+
+TEST(ThrusterPropeller, ReversalKeepsTheOutputAtZeroUntilTheCommandReachesTheThreshold) {
+  // Ideal (no dynamics) thruster with the paper's 5 N threshold: the applied thrust equals the
+  // command exactly, except after a sign change while |command| < 5 N, where it is exactly 0.
+  const ThrusterActuation a(OneSurgeThruster(Dynamics::kNone, 0.0, 0.0, 5.0));
+  ASSERT_TRUE(a.has_reversal_gate());
+  ASSERT_EQ(a.channel_names(), (std::vector<std::string>{"S", "S.cmd"}));
+  auto s = a.CreateState();
+  Eigen::VectorXd x(1);
+  // A triangle wave 20 N -> -20 N -> 20 N in 0.1 N steps (the paper's pitch thrusters oscillate).
+  std::vector<double> cmd;
+  for (int k = 0; k <= 400; ++k) cmd.push_back((200 - k) / 10.0);  // exact at 5 N and 0 N
+  for (int k = 1; k <= 400; ++k) cmd.push_back((k - 200) / 10.0);
+  int zero_held = 0;
+  bool engaged = false;  // expected direction state from rest
+  int dir = 0;
+  for (double c : cmd) {
+    a.SetCommand(0.0, SurgeCommand(c), s.get());
+    const Out1 o = Output(a, *s, x);
+    EXPECT_EQ(o.command, c);
+    EXPECT_EQ(o.channel, o.applied);
+    // Independent expectation: direction engages at |c| >= 5 with the sign of c; an opposite-sign
+    // command below 5 N releases it.
+    const int sc = c > 0 ? 1 : (c < 0 ? -1 : 0);
+    if (dir == 0 && sc != 0 && std::abs(c) >= 5.0) dir = sc;
+    else if (dir != 0 && sc == -dir) dir = std::abs(c) >= 5.0 ? sc : 0;
+    engaged = dir != 0;
+    const double expected = engaged ? c : 0.0;
+    EXPECT_EQ(o.applied, expected) << "command " << c;
+    if (!engaged && c != 0.0) ++zero_held;
+  }
+  // Each reversal (20 -> -20 and -20 -> 20) holds zero for the 49 commands with 0 < |c| < 5 N
+  // (0.1 .. 4.9 N); the start from rest at 20 N engages at once.
+  EXPECT_EQ(zero_held, 2 * 49);
+}
+
+TEST(ThrusterPropeller, PropellerSpeedFollowsTheSquaredLagAndSettlesOnTheCommand) {
+  // omega(t) = omega_c (1 - e^-t/T) for a step from rest, so f = k omega^2 = F (1 - e^-t/T)^2.
+  const double k = 0.011, T = 0.1, F = 40.0;
+  const ThrusterActuation a(OneSurgeThruster(Dynamics::kPropellerSpeed, k, T, 0.0));
+  ASSERT_EQ(a.num_states(), 1);
+  EXPECT_EQ(a.channel_names(), (std::vector<std::string>{"S", "S.cmd"}));
+  auto s = a.CreateState();
+  Eigen::VectorXd x(1);
+  a.InitialStates(x.data());
+  EXPECT_EQ(x[0], 0.0);
+  a.SetCommand(0.0, SurgeCommand(F), s.get());
+  EXPECT_EQ(Output(a, *s, x).applied, 0.0);  // at rest: no thrust yet
+  IntegrateActuator(a, *s, T, T / 1000.0, &x);
+  const double w_c = std::sqrt(F / k);
+  EXPECT_NEAR(x[0], w_c * (1.0 - std::exp(-1.0)), 1e-9 * w_c);
+  EXPECT_NEAR(Output(a, *s, x).applied, F * std::pow(1.0 - std::exp(-1.0), 2), 1e-9 * F);
+  // Steady state (40 T more: e^-40): the applied thrust equals the command, f = k w|w|.
+  IntegrateActuator(a, *s, 40 * T, T / 100.0, &x);
+  Out1 o = Output(a, *s, x);
+  EXPECT_NEAR(o.applied, F, 1e-9 * F);
+  EXPECT_EQ(o.applied, k * x[0] * std::abs(x[0]));
+  EXPECT_EQ(o.command, F);
+  // Reverse command: the propeller turns the other way and f = k w|w| < 0 settles on it.
+  a.SetCommand(0.0, SurgeCommand(-25.0), s.get());
+  IntegrateActuator(a, *s, 40 * T, T / 100.0, &x);
+  o = Output(a, *s, x);
+  EXPECT_LT(x[0], 0.0);
+  EXPECT_NEAR(o.applied, -25.0, 1e-9 * 25.0);
+  EXPECT_EQ(o.applied, k * x[0] * std::abs(x[0]));
+}
+
+TEST(ThrusterPropeller, ReversalWithPropellerDynamicsProducesNoReverseThrustBelowTheThreshold) {
+  // Fig. 3 of seed 000: the command sweeps from +20 N through zero to -20 N (10 N/s, controller
+  // at 100 Hz). While the reversed command is below 5 N the propeller only spins down: the thrust
+  // never becomes negative and decays to zero; once |command| >= 5 N it tracks k w|w| -> command.
+  const double k = 0.011, T = 0.1, h_c = 0.01;
+  const ThrusterActuation a(OneSurgeThruster(Dynamics::kPropellerSpeed, k, T, 5.0));
+  auto s = a.CreateState();
+  Eigen::VectorXd x(1);
+  a.InitialStates(x.data());
+  a.SetCommand(0.0, SurgeCommand(20.0), s.get());
+  IntegrateActuator(a, *s, 40 * T, h_c / 4, &x);
+  ASSERT_NEAR(Output(a, *s, x).applied, 20.0, 1e-9 * 20);
+  double f_at_crossing = 0.0, f_at_release = 0.0;
+  bool released = false;
+  for (int k_s = 1; k_s <= 400; ++k_s) {
+    const double c = (200 - k_s) / 10.0;
+    a.SetCommand(k_s * h_c, SurgeCommand(c), s.get());
+    IntegrateActuator(a, *s, h_c, h_c / 4, &x);
+    const double f = Output(a, *s, x).applied;
+    if (std::abs(c) < 1e-9) f_at_crossing = f;
+    if (c < 0.0 && c > -5.0 + 1e-9) {
+      EXPECT_GE(f, 0.0) << "no reverse thrust before the threshold, command " << c;
+      EXPECT_LE(f, f_at_crossing + 1e-12) << "spinning down, command " << c;
+      EXPECT_GE(x[0], 0.0);
+      f_at_release = f;
+    }
+    if (c <= -5.0 - 1e-9) released = true;
+  }
+  ASSERT_TRUE(released);
+  // From the zero command at the crossing to the last stuck command (-4.9 N) the target speed is
+  // 0 for 49 samples (0.49 s): w = w_0 e^-t/T, so f = k w^2 = f_0 e^-2t/T = f_0 e^-9.8.
+  ASSERT_GT(f_at_crossing, 0.0);
+  EXPECT_NEAR(f_at_release, f_at_crossing * std::exp(-2.0 * 0.49 / T), 1e-6 * f_at_crossing);
+  // Held at -20 N: settles on the command with f = k w|w|.
+  IntegrateActuator(a, *s, 40 * T, h_c / 4, &x);
+  const Out1 o = Output(a, *s, x);
+  EXPECT_NEAR(o.applied, -20.0, 1e-9 * 20);
+  EXPECT_EQ(o.applied, k * x[0] * std::abs(x[0]));
+  EXPECT_EQ(o.command, -20.0);
+}
+
+TEST(ThrusterPropeller, PerThrusterCoefficientAndThresholdOverrideTheDefaults) {
+  ThrusterParams p = CollinearSurge(Vector3(100, 100, 100), Vector3(1, 1, 1));
+  p.dynamics = Dynamics::kPropellerSpeed;
+  p.time_constant = 0.05;
+  p.thrust_coefficient = 0.02;
+  p.reversal_threshold = 5.0;
+  p.thrust_coefficients = {0.02, 0.005, 0.02};
+  p.reversal_thresholds = {5.0, 5.0, 0.0};
+  const ThrusterActuation a(p);
+  EXPECT_EQ(a.thrust_coefficient(0), 0.02);
+  EXPECT_EQ(a.thrust_coefficient(1), 0.005);
+  EXPECT_EQ(a.reversal_threshold(0), 5.0);
+  EXPECT_EQ(a.reversal_threshold(2), 0.0);
+  // X = 9 N -> 3 N per thruster: below 5 N the first two stay at rest, the third tracks it.
+  auto s = a.CreateState();
+  Eigen::VectorXd x(3);
+  a.InitialStates(x.data());
+  a.SetCommand(0.0, SurgeCommand(9.0), s.get());
+  IntegrateActuator(a, *s, 2.0, 0.005, &x);
+  double ch[6];
+  Vector6 tau;
+  Eigen::VectorXd xd(3);
+  a.Evaluate(x.data(), *s, Vector6::Zero(), xd.data(), &tau, ch);
+  EXPECT_EQ(ch[0], 0.0);
+  EXPECT_EQ(ch[1], 0.0);
+  EXPECT_NEAR(ch[2], 3.0, 1e-9);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ch[3 + i], 3.0, 1e-12);  // the commands
+  // The propeller speeds of the engaged thruster: w = sqrt(f / k).
+  EXPECT_NEAR(x[2], std::sqrt(3.0 / 0.02), 1e-9);
+}
+
+TEST(ThrusterPropeller, SetCommandAndEvaluateDoNotAllocate) {
+  ThrusterParams p = BlueRov2Heavy(Saturation::kRedistribute);
+  p.dynamics = Dynamics::kPropellerSpeed;
+  p.time_constant = 0.05;
+  p.thrust_coefficient = 0.003;
+  p.reversal_threshold = 5.0;
+  const ThrusterActuation a(p);
+  auto s = a.CreateState();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(a.num_states()), xd(a.num_states());
+  std::vector<double> ch(a.channel_names().size());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-80.0, 80.0);
+  std::vector<Vector6> cmds(300);
+  for (auto& c : cmds) {
+    for (int j = 0; j < 6; ++j) c[j] = u(rng);
+  }
+  Vector6 tau;
+  double sum = 0.0;
+  std::uint64_t count = 0;
+  {
+    uvtrack::testing::AllocationGuard guard;
+    for (const auto& c : cmds) {
+      a.SetCommand(0.0, c, s.get());
+      for (int sub = 0; sub < 4; ++sub) {
+        a.Evaluate(x.data(), *s, Vector6::Zero(), xd.data(), &tau, ch.data());
+        for (int i = 0; i < x.size(); ++i) x[i] += 0.0025 * xd[i];  // explicit Euler: no temporaries
+        sum += tau.sum();
+      }
+    }
+    count = guard.count();
+  }
+  EXPECT_EQ(count, 0u);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(ThrusterPropeller, BadParametersThrowWithAMessageThatSaysWhatToChange) {
+  auto msg = [](ThrusterParams p) { return ErrorMessage(p); };
+  EXPECT_NE(msg(OneSurgeThruster(Dynamics::kPropellerSpeed, 0.0, 0.1, 0.0)).find("need a thrust coefficient k > 0"),
+            std::string::npos);
+  EXPECT_NE(msg(OneSurgeThruster(Dynamics::kPropellerSpeed, 0.01, 0.0, 0.0)).find("propeller_speed dynamics need "
+                                                                                 "time_constant > 0 s"),
+            std::string::npos);
+  EXPECT_NE(msg(OneSurgeThruster(Dynamics::kNone, 0.0, 0.0, -1.0)).find("reversal_threshold must be >= 0 N"),
+            std::string::npos);
+  EXPECT_NE(msg(OneSurgeThruster(Dynamics::kNone, 0.0, 0.0, 150.0)).find("could never start"), std::string::npos);
+  EXPECT_NE(msg(OneSurgeThruster(Dynamics::kNone, -1.0, 0.0, 0.0)).find("thrust_coefficient must be a finite number"),
+            std::string::npos);
+  ThrusterParams p = OneSurgeThruster(Dynamics::kPropellerSpeed, 0.01, 0.1, 0.0);
+  p.thrust_coefficients = {-0.5};
+  EXPECT_NE(msg(p).find("thrusters[0] 'S': thrust_coefficient must be > 0"), std::string::npos) << msg(p);
+  p.thrust_coefficients = {0.01, 0.01};
+  EXPECT_NE(msg(p).find("thrust_coefficients has 2 entries for 1 thrusters"), std::string::npos) << msg(p);
+  p = OneSurgeThruster(Dynamics::kPropellerSpeed, 0.0, 0.1, 0.0);
+  p.thrust_coefficients = {0.01};  // per-thruster k alone is enough
+  EXPECT_EQ(msg(p), "");
+  p.reversal_thresholds = {std::numeric_limits<double>::quiet_NaN()};
+  EXPECT_NE(msg(p).find("reversal_threshold must be >= 0 N"), std::string::npos);
+  // The existing behaviour is untouched: no gate, no extra channels, no states.
+  const ThrusterActuation plain(OneSurgeThruster(Dynamics::kNone, 0.0, 0.0, 0.0));
+  EXPECT_FALSE(plain.has_command_channels());
+  EXPECT_EQ(plain.channel_names(), (std::vector<std::string>{"S"}));
+}
+
+// ---- scenario wiring: the JHU ROV layout file and the strict keys ----
+
+const char* kJhuScenario = R"(
+name: jhu_thrusters
+vehicle: jhu_rov
+actuation_file: jhu_rov_thrusters
+reference: {trajectory: {type: constant, position: [0, 0, 0]}}
+controllers: [{name: hold, type: pid, kp: [1, 1, 1, 1, 1, 1]}]
+simulation: {dt: 0.01, duration: 1}
+)";
+
+scenario::Scenario LoadScenario(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return scenario::Scenario::FromText(text, "test.yaml", ".", sets);
+}
+
+std::string ScenarioError(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    LoadScenario(text, sets);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ThrusterScenario, JhuRovLayoutHasFullAuthorityAndTwoPitchThrusters) {
+  const scenario::Scenario s = LoadScenario(kJhuScenario);
+  const scenario::RunSetup r = s.Build(0);
+  const auto* a = dynamic_cast<const ThrusterActuation*>(&r.simulator->plant().actuation());
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->num_thrusters(), 6);
+  EXPECT_EQ(a->actuated().count(), 6);  // full 6-DOF authority (the constructor checked rank 6)
+  const auto& T = a->configuration_matrix();
+  int pitch = 0;
+  for (int i = 0; i < 6; ++i) pitch += std::abs(T(4, i)) > 1e-12 ? 1 : 0;
+  EXPECT_EQ(pitch, 2) << "seed 000 Sec. III-C: 'the two thrusters actuating vehicle pitch'";
+  EXPECT_EQ(a->params().dynamics, Dynamics::kNone);  // shipped as ideal thrusters
+  EXPECT_FALSE(a->has_reversal_gate());
+  // The resolved scenario writes the effective actuation inline and runs again.
+  const std::string resolved = s.ResolvedYaml();
+  EXPECT_EQ(resolved.find("\nactuation_file:"), std::string::npos);
+  EXPECT_NE(resolved.find("\nactuation:\n  type: thrusters"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("vert_fore"), std::string::npos);
+  EXPECT_EQ(LoadScenario(resolved).ResolvedYaml(), resolved);
+}
+
+TEST(ThrusterScenario, ActuationOverridesSelectTheRealThrusters) {
+  const std::string text = std::string(kJhuScenario) +
+                           "actuation_overrides: {dynamics: propeller_speed, reversal_threshold: 5.0}\n";
+  const scenario::Scenario s = LoadScenario(text);
+  const auto r = s.Build(0);
+  const auto* a = dynamic_cast<const ThrusterActuation*>(&r.simulator->plant().actuation());
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->params().dynamics, Dynamics::kPropellerSpeed);
+  EXPECT_EQ(a->num_states(), 6);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(a->reversal_threshold(i), 5.0);
+    EXPECT_EQ(a->thrust_coefficient(i), 0.011);
+  }
+  // The run logs the applied thrust and the command of each thruster.
+  const auto run = r.simulator->Run(r.initial_state, r.seed);
+  EXPECT_TRUE(run.log.has("act.vert_fore"));
+  EXPECT_TRUE(run.log.has("act.vert_fore.cmd"));
+  // --set reaches the overrides (ideal vs real from one file).
+  const auto ideal = LoadScenario(text, {"actuation_overrides.dynamics=none"}).Build(0);
+  EXPECT_EQ(dynamic_cast<const ThrusterActuation&>(ideal.simulator->plant().actuation()).params().dynamics,
+            Dynamics::kNone);
+}
+
+TEST(ThrusterScenario, BadThrusterKeysAreRejectedWithTheKeyPath) {
+  const std::string base = kJhuScenario;
+  EXPECT_NE(ScenarioError(base + "actuation_overrides: {dynamics: propeller}\n").find("unknown dynamics 'propeller'; "
+                                                                                   "use none, first_order or "
+                                                                                   "propeller_speed"),
+            std::string::npos);
+  EXPECT_NE(ScenarioError(base + "actuation_overrides: {reversal_threshold: -1}\n").find("reversal threshold must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(ScenarioError(base + "actuation_overrides: {dynamics: propeller_speed, thrust_coefficient: 0}\n")
+                .find("need thrust_coefficient > 0"),
+            std::string::npos);
+  EXPECT_NE(ScenarioError(base + "actuation_overrides: {reversal_thresh: 5}\n").find("reversal_thresh"),
+            std::string::npos);
+  EXPECT_NE(ScenarioError(base + "actuation: {type: generalized_force}\n").find("not both"), std::string::npos);
+  EXPECT_NE(ScenarioError(base, {"actuation_file=no_such_layout"}).find("unknown actuation file 'no_such_layout'"),
+            std::string::npos);
+  const std::string no_file = R"(
+name: x
+vehicle: jhu_rov
+actuation_overrides: {dynamics: none}
+reference: {trajectory: {type: constant, position: [0, 0, 0]}}
+controllers: [{name: hold, type: pid, kp: [1, 1, 1, 1, 1, 1]}]
+simulation: {dt: 0.01, duration: 1}
+)";
+  EXPECT_NE(ScenarioError(no_file).find("actuation_overrides modify an 'actuation_file'"), std::string::npos);
+  // The inline form accepts the new keys too.
+  const std::string inline_form = R"(
+name: x
+vehicle: jhu_rov
+actuation:
+  type: thrusters
+  dynamics: propeller_speed
+  time_constant: 0.1
+  reversal_threshold: 5
+  thrusters:
+    - {name: a, position: [0, 0, 0], direction: [1, 0, 0], min: -10, max: 10, thrust_coefficient: 0.01}
+reference: {trajectory: {type: constant, position: [0, 0, 0]}}
+controllers: [{name: hold, type: pid, kp: [1, 1, 1, 1, 1, 1]}]
+simulation: {dt: 0.01, duration: 1}
+)";
+  EXPECT_EQ(ScenarioError(inline_form), "");
 }
 
 }  // namespace

@@ -15,6 +15,13 @@
 // command with time constant T_f; the thrusts are then continuous states integrated by the
 // simulator's RK4 together with the rigid body. See docs/actuation.md for the full description.
 //
+// Propeller-speed dynamics and thrust-reversal stiction (seed paper 000, §III-A and Fig. 3): each
+// thruster can carry a propeller angular velocity state omega_i with the steady-state thrust law
+// f_i = k_i omega_i |omega_i| (the paper's f_th = k_th w_th |w_th|, its ref. [26]) and a first-order
+// lag of omega_i towards the speed that produces the held command; and a discrete per-thruster
+// "reversal gate" that keeps the output at zero after the command changes sign until
+// |command| >= reversal_threshold (the paper observes 5 N). See docs/actuation.md §3.5-3.6.
+//
 // SetCommand() and Evaluate() never allocate: every run-time vector has a fixed maximum size of
 // kMaxThrusters (the conformance suite proves it with a counting allocator).
 #pragma once
@@ -53,6 +60,11 @@ struct ThrusterParams {
   enum class Dynamics {
     kNone,        ///< applied thrust = held command
     kFirstOrder,  ///< f_dot_i = (f_cmd_i - f_i) / time_constant; n continuous states
+    /// Propeller speed omega_i (rad/s) per thruster, n continuous states:
+    ///   omega_dot_i = (omega_c,i - omega_i) / time_constant,
+    ///   omega_c,i = sign(f_e,i) sqrt(|f_e,i| / k_i),   f_i = k_i omega_i |omega_i|
+    /// (f_e the held command after the reversal gate). Steady state: f_i = f_e,i.
+    kPropellerSpeed,
   };
 
   std::vector<ThrusterSpec> thrusters;  ///< 1 .. kMaxThrusters
@@ -60,6 +72,18 @@ struct ThrusterParams {
   Dynamics dynamics = Dynamics::kNone;
   double time_constant = 0.0;  ///< s; required (> 0) for kFirstOrder, ignored for kNone
   double deadband = 0.0;       ///< N; |f_cmd_i| < deadband -> 0 (applied after saturation)
+  /// Default k for thrusters without their own, N s^2/rad^2; required (> 0, here or per
+  /// thruster) for kPropellerSpeed.
+  double thrust_coefficient = 0.0;
+  /// Default reversal threshold, N (>= 0; 0 = no reversal stiction). With a threshold F_r > 0 a
+  /// thruster whose command changes sign (or that starts from rest) produces zero until
+  /// |command| >= F_r; the gate is a discrete state updated in SetCommand (any dynamics).
+  double reversal_threshold = 0.0;
+  /// Per-thruster k_i (N s^2/rad^2, > 0), in the order of `thrusters`; empty: every thruster
+  /// uses thrust_coefficient. Only read by kPropellerSpeed.
+  std::vector<double> thrust_coefficients;
+  /// Per-thruster reversal thresholds (N, >= 0); empty: every thruster uses reversal_threshold.
+  std::vector<double> reversal_thresholds;
 };
 
 std::string_view ToString(ThrusterParams::Saturation s);
@@ -93,19 +117,29 @@ class ThrusterActuation final : public Actuation {
   /// tau_min_j e_j, tau_max_j e_j is allocated exactly (no saturation).
   Vector6 tau_min() const override { return tau_min_; }
   Vector6 tau_max() const override { return tau_max_; }
-  /// Thruster names, in the order of `params().thrusters`.
+  /// Thruster names, in the order of `params().thrusters` (applied thrust, N). When
+  /// has_command_channels(), followed by "<name>.cmd" for each thruster: the held thrust command
+  /// after allocation, saturation and deadband, before the reversal gate (the paper's "commanded
+  /// thrust" of Fig. 3), N.
   const std::vector<std::string>& channel_names() const override { return names_; }
-  /// n with first-order dynamics (the thrusts, N), 0 otherwise.
+  /// True with propeller_speed dynamics or any reversal threshold > 0.
+  bool has_command_channels() const { return command_channels_; }
+  /// True when any thruster has a reversal threshold > 0.
+  bool has_reversal_gate() const { return reversal_gate_; }
+  /// n with first_order (thrusts, N) or propeller_speed (propeller speeds, rad/s) dynamics, 0
+  /// otherwise.
   int num_states() const override;
   std::unique_ptr<ActuationState> CreateState() const override;
-  /// First-order dynamics start with every thruster at zero thrust.
+  /// Dynamic thrusters start at rest (zero thrust, zero propeller speed).
   void InitialStates(double* x_act) const override;
-  /// Allocates, saturates, applies the deadband and holds the thrust command. Sets `saturated`
-  /// when any thruster had to be clipped, scaled or fixed at a limit. Commands on unactuated DOFs
-  /// are ignored. Allocation-free.
+  /// Allocates, saturates, applies the deadband and holds the thrust command, then updates the
+  /// reversal gate (when a threshold is set). Sets `saturated` when any thruster had to be
+  /// clipped, scaled or fixed at a limit. Commands on unactuated DOFs are ignored.
+  /// Allocation-free.
   void SetCommand(double t, const Vector6& tau_cmd, ActuationState* state) const override;
-  /// tau_applied = T f with f the held command (kNone) or the thrust states clamped to the box
-  /// (kFirstOrder); x_act_dot = (f_cmd - f) / time_constant. `channel_out` receives f (N).
+  /// tau_applied = T f with f the gated held command (kNone), the thrust states (kFirstOrder) or
+  /// k omega |omega| (kPropellerSpeed), clamped to the box; x_act_dot as in Dynamics.
+  /// `channel_out` receives f (N), then the held commands when has_command_channels().
   /// `nu_r` is unused (no inflow losses are modelled). Allocation-free.
   void Evaluate(const double* x_act, const ActuationState& state, const Vector6& nu_r, double* x_act_dot,
                 Vector6* tau_applied, double* channel_out) const override;
@@ -117,6 +151,18 @@ class ThrusterActuation final : public Actuation {
   const ConfigurationMatrix& configuration_matrix() const { return T_; }
   /// P = W^-1 T_a^T (T_a W^-1 T_a^T)^-1 embedded in n x 6 (zero columns on unactuated DOFs).
   const AllocationMatrix& allocation_matrix() const { return P_; }
+  /// Effective k_i (N s^2/rad^2) and reversal threshold (N) of thruster i (own value or default).
+  double thrust_coefficient(int i) const { return k_[i]; }
+  double reversal_threshold(int i) const { return f_rev_[i]; }
+
+  /// One step of the reversal gate (a pure function; SetCommand applies it per thruster).
+  /// `direction` in {-1, 0, +1} is the engaged turning direction: 0 = stopped (stuck); +-1 =
+  /// turning in that direction. Rules, with F = threshold >= 0 and c the new command:
+  ///   direction 0:     becomes sign(c) when |c| >= F and c != 0, else stays 0;
+  ///   direction d != 0: a command of the opposite sign (c d < 0) disengages it (0) unless
+  ///                     |c| >= F, which reverses it at once (-d); otherwise it stays d.
+  /// Returns the gated command: c when the new direction is non-zero, else 0.
+  static double ReversalGate(double command, double threshold, int* direction);
 
   /// The thrust command the allocation + saturation + deadband produce for `tau_cmd` (the value
   /// SetCommand holds). Returns true when saturation was active. Allocation-free.
@@ -130,7 +176,9 @@ class ThrusterActuation final : public Actuation {
   DofMask actuated_;
   ConfigurationMatrix T_;
   AllocationMatrix P_;
-  ThrustVector f_min_, f_max_, inv_w_;
+  ThrustVector f_min_, f_max_, inv_w_, k_, f_rev_;
+  bool command_channels_ = false;
+  bool reversal_gate_ = false;
   Vector6 tau_min_ = Vector6::Zero(), tau_max_ = Vector6::Zero();
   double eig_tol_ = 0.0;  // pseudo-inverse cut-off on eigenvalues of T D T^T (redistribution)
 };

@@ -155,6 +155,55 @@ struct ComputeTimeStats {
 ComputeTimeStats ComputeTimeStatistics(const sim::Log& log, const TimeWindow& window = {});
 
 // ---------------------------------------------------------------------------------------------
+// Exponential-coordinate tracking errors and model-match errors of seed paper 000 (JHU ROV):
+// §I-C eqs. (2)-(4), §III-B ("MNE", "MAE"), §III-D and Fig. 4 (MNE over consecutive 15-minute
+// windows), Fig. 5 (MAE of simulated vs measured states). Definitions: docs/metrics.md.
+
+/// Per-row exponential-coordinate errors of a log. At each row k (poses from the log columns):
+///   H_d = [R(ref.phi, ref.theta, ref.psi)  (ref.x, ref.y, ref.z); 0 1]     (desired, world <- d)
+///   H_a = [R_a  (x, y, z); 0 1],  R_a from qw qx qy qz when the log has them, else from phi theta psi
+///   dH = H_d^-1 H_a (2),  dpsi = log_SE(3)(dH) (3),  dv = ^a v_a - Ad_{dH^-1} ^d v_d (4)
+/// with ^a v_a = (u v w p q r) and ^d v_d = (ref.u .. ref.r) (translation first). The norms mix
+/// metres and radians (m/s and rad/s) as the paper does.
+struct Se3ErrorSeries {
+  std::vector<double> t;         ///< s
+  std::vector<double> position;  ///< |dpsi_k|
+  std::vector<double> velocity;  ///< |dv_k|
+};
+Se3ErrorSeries Se3TrackingErrorSeries(const sim::Log& log, const TimeWindow& window = {});
+
+/// Exponential position and velocity MNE over one window: the time averages
+/// (1/T) ∫ |dpsi| dt and (1/T) ∫ |dv| dt (trapezoidal rule, as every MNE here).
+struct Se3TrackingMne {
+  double t_from = 0.0;       ///< first sample of the window, s
+  double t_to = 0.0;         ///< last sample of the window, s
+  double position_mne = 0.0; ///< mean |dpsi| (m, rad mixed)
+  double velocity_mne = 0.0; ///< mean |dv| (m/s, rad/s mixed)
+};
+Se3TrackingMne Se3TrackingMneOf(const sim::Log& log, const TimeWindow& window = {});
+
+/// The same over consecutive windows [t_0 + j L, t_0 + (j + 1) L], j = 0, 1, ..., where t_0 is the
+/// first sample inside `span` (the paper: L = 900 s). Only complete windows are returned (the end
+/// t_0 + (j + 1) L must not lie after the last sample in `span` by more than 1e-9 L); a sample on a
+/// boundary belongs to both neighbours. Throws when L is not a positive finite number or when
+/// `span` holds no complete window.
+std::vector<Se3TrackingMne> Se3TrackingMneWindows(const sim::Log& log, double window_length,
+                                                  const TimeWindow& span = {});
+
+/// Mean absolute error between a simulated and a measured ("actual") run of the paper's eight
+/// open-loop-stable states (§III-B): roll, pitch, u, v, w, p, q, r (columns phi theta u v w p q r).
+/// The samples of `simulated` inside `window` are compared with `actual` linearly interpolated at
+/// the same times (angle differences wrapped to (-pi, pi]); MAE_i = (1/T) ∫ |s_i - a_i| dt
+/// (trapezoidal). Throws when a column is missing, when `actual` does not cover the window's
+/// samples, or when its time column is not increasing.
+struct StateMae {
+  static constexpr std::array<std::string_view, 8> kStates = {"phi", "theta", "u", "v", "w", "p", "q", "r"};
+  std::array<double, 8> mae{};  ///< rad, rad, m/s x3, rad/s x3, in the order of kStates
+  double Of(std::string_view state) const;  ///< throws for an unknown state name
+};
+StateMae ModelMatchMae(const sim::Log& simulated, const sim::Log& actual, const TimeWindow& window = {});
+
+// ---------------------------------------------------------------------------------------------
 // Standard metric set.
 
 struct Metric {

@@ -14,6 +14,7 @@
 #include "uvtrack/environment/environment.hpp"
 #include "uvtrack/model/vehicle_model.hpp"
 #include "uvtrack/reference/reference.hpp"
+#include "uvtrack/sensors/sensors.hpp"
 #include "uvtrack/sim/log.hpp"
 
 namespace uvtrack::sim {
@@ -27,6 +28,10 @@ struct SimulationConfig {
   double max_distance = 1e4;       ///< |p_N - p_N(0)|, m
   double max_speed = 50.0;         ///< |(u, v, w)|, m/s
   double max_angular_rate = 50.0;  ///< |(p, q, r)|, rad/s
+  /// Sensor models between the plant and the controller (off by default: the controller sees the
+  /// true state). When enabled, the controller and the reference's stage switching receive the
+  /// sampled, held, noisy state; the log keeps the true state and adds meas.<eta>, meas.<nu>.
+  sensors::SensorParams sensors{};
 };
 
 /// Initial plant state.
@@ -85,6 +90,7 @@ class Simulator {
   void RunInto(const InitialState& x0, std::uint64_t seed, RunResult* result, const ProgressFn& progress = {}) const;
 
   const SimulationConfig& config() const { return config_; }
+  const sensors::SensorSuite& sensors() const { return sensors_; }
   const Plant& plant() const { return *plant_; }
   control::ControlContext context() const;
 
@@ -93,6 +99,7 @@ class Simulator {
   std::shared_ptr<const reference::ReferenceGenerator> reference_;
   std::shared_ptr<const control::Controller> controller_;
   SimulationConfig config_;
+  sensors::SensorSuite sensors_;
   long control_every_ = 1;
   long log_every_ = 1;
   long n_steps_ = 0;
