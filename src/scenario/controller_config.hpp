@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "scenario/archive.hpp"
 
@@ -138,6 +139,50 @@ struct Seed3NtsmcConfig : NominalModelFields {
   }
 };
 
-using ControllerConfig = std::variant<PidConfig, ComputedTorqueConfig, TorpedoAutopilotConfig, Seed3NtsmcConfig>;
+/// Seed 004: adaptive backstepping with tanh-bounded virtual controls and parameter projection
+/// (docs/controllers/seed4_backstepping.md). The extraction of the paper prints no gain values;
+/// the defaults are this project's choice (documented there).
+struct Seed4BacksteppingConfig : NominalModelFields {
+  using IsConfigStruct = void;
+  static constexpr const char* kType = "seed4_backstepping";
+  double delta0 = 2.0;
+  double delta1 = 0.5;
+  double delta2 = 0.5;
+  double c1 = 0.5;
+  double c2 = 0.5;
+  Vector3 rho = Vector3(2.0, 10.0, 10.0);
+  Vector3 gamma = Vector3::Constant(0.5);
+  double pitch_limit = 1.4;
+  /// Initial estimates = initial_fraction * the nominal model's parameter vector (paper: 30 %).
+  double initial_fraction = 0.3;
+  /// Projection box per parameter: [box_fraction_min, box_fraction_max] * nominal (ordered).
+  double box_fraction_min = 0.1;
+  double box_fraction_max = 3.0;
+  /// Explicit per-parameter overrides (19 entries each, order of Seed4ParamNames()).
+  std::optional<std::vector<double>> initial_estimates;
+  std::optional<std::vector<double>> estimate_min;
+  std::optional<std::vector<double>> estimate_max;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("delta0", &delta0);
+    a->Visit("delta1", &delta1);
+    a->Visit("delta2", &delta2);
+    a->Visit("c1", &c1);
+    a->Visit("c2", &c2);
+    a->Visit("rho", &rho);
+    a->Visit("gamma", &gamma);
+    a->Visit("pitch_limit", &pitch_limit);
+    a->Visit("initial_fraction", &initial_fraction);
+    a->Visit("box_fraction_min", &box_fraction_min);
+    a->Visit("box_fraction_max", &box_fraction_max);
+    a->Visit("initial_estimates", &initial_estimates);
+    a->Visit("estimate_min", &estimate_min);
+    a->Visit("estimate_max", &estimate_max);
+    SerializeNominal(a);
+  }
+};
+
+using ControllerConfig =
+    std::variant<PidConfig, ComputedTorqueConfig, TorpedoAutopilotConfig, Seed3NtsmcConfig, Seed4BacksteppingConfig>;
 
 }  // namespace uvtrack::scenario

@@ -2,6 +2,7 @@
 #include "uvtrack/control/computed_torque.hpp"
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/control/seed3_ntsmc.hpp"
+#include "uvtrack/control/seed4_backstepping.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
 
 namespace uvtrack::scenario {
@@ -53,6 +54,33 @@ std::shared_ptr<const control::Controller> BuildController(const ControllerConfi
       sp.ntsmc.f_hat_max = s3->f_hat_max;
       return control::MakeSeed3Controller(sp, ctx.control, Nominal(*s3, ctx, path));
     }
+    if (const auto* s4 = std::get_if<Seed4BacksteppingConfig>(&c)) {
+      control::Seed4BacksteppingParams sp;
+      sp.delta0 = s4->delta0;
+      sp.delta1 = s4->delta1;
+      sp.delta2 = s4->delta2;
+      sp.c1 = s4->c1;
+      sp.c2 = s4->c2;
+      sp.rho = s4->rho;
+      sp.gamma = s4->gamma;
+      sp.pitch_limit = s4->pitch_limit;
+      const control::Seed4ParamVector nominal = control::Seed4ParamsOf(Nominal(*s4, ctx, path));
+      control::SetSeed4EstimatesFromNominal(nominal, s4->initial_fraction, s4->box_fraction_min,
+                                            s4->box_fraction_max, &sp);
+      auto override_with = [&](const std::optional<std::vector<double>>& v, const char* key,
+                               control::Seed4ParamVector* dst) {
+        if (!v) return;
+        if (v->size() != static_cast<std::size_t>(control::kSeed4NumParams)) {
+          map.Fail(path + "." + key, "expected " + std::to_string(control::kSeed4NumParams) +
+                                         " values (theta_u, theta_q, theta_r; docs/controllers/seed4_backstepping.md)");
+        }
+        for (int i = 0; i < control::kSeed4NumParams; ++i) (*dst)[i] = (*v)[i];
+      };
+      override_with(s4->initial_estimates, "initial_estimates", &sp.initial);
+      override_with(s4->estimate_min, "estimate_min", &sp.theta_min);
+      override_with(s4->estimate_max, "estimate_max", &sp.theta_max);
+      return std::make_shared<control::Seed4Backstepping>(sp, ctx.control);
+    }
     const auto& t = std::get<TorpedoAutopilotConfig>(c);
     control::TorpedoAutopilotParams tp;
     if (t.speed_reference == "trajectory") {
@@ -102,6 +130,8 @@ std::vector<std::pair<std::string, std::string>> ControllerTypes() {
       {"computed_torque", "feedback linearization / computed torque with its own nominal model"},
       {"torpedo_autopilot", "underactuated AUV: surge-speed PI, depth via pitch, heading via yaw (LOS)"},
       {"seed3_ntsmc", "seed 003: virtual-velocity backstepping (eq. 10) + adaptive non-singular terminal SMC"},
+      {"seed4_backstepping",
+       "seed 004: adaptive backstepping, tanh-bounded virtual controls, projected parameter estimates (surge/pitch/yaw)"},
   };
 }
 

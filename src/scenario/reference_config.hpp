@@ -119,8 +119,100 @@ struct ConstantPoseConfig {
   }
 };
 
-using TrajectoryConfig =
-    std::variant<SumOfSinusoidsConfig, HelixConfig, CosinePathConfig, StraightLineConfig, ConstantPoseConfig>;
+/// Seed 004 virtual vehicle (eq. 3): the 5-DOF model driven by a schedule of reference inputs,
+/// integrated once (docs/references.md).
+struct VirtualVehicleModelConfig {
+  using IsConfigStruct = void;
+  double m11 = 1116.0, m22 = 2133.0, m33 = 2133.0, m55 = 4061.0, m66 = 4061.0;
+  double d11 = 25.5, d22 = 138.0, d33 = 138.0, d55 = 490.0, d66 = 490.0;
+  double restoring = 69.42;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("m11", &m11);
+    a->Visit("m22", &m22);
+    a->Visit("m33", &m33);
+    a->Visit("m55", &m55);
+    a->Visit("m66", &m66);
+    a->Visit("d11", &d11);
+    a->Visit("d22", &d22);
+    a->Visit("d33", &d33);
+    a->Visit("d55", &d55);
+    a->Visit("d66", &d66);
+    a->Visit("restoring", &restoring);
+  }
+};
+
+struct VirtualVehicleHoldConfig {
+  using IsConfigStruct = void;
+  double target = 0.0;
+  double kp = 0.0;
+  double kd = 0.0;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("target", &target, kRequired);
+    a->Visit("kp", &kp);
+    a->Visit("kd", &kd);
+  }
+};
+
+struct VirtualVehicleInputConfig {
+  using IsConfigStruct = void;
+  bool cancel_coriolis = false;
+  bool cancel_damping = false;
+  bool cancel_restoring = false;
+  double constant = 0.0;
+  std::vector<SineTermConfig> sinusoids;
+  std::optional<VirtualVehicleHoldConfig> hold;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("cancel_coriolis", &cancel_coriolis);
+    a->Visit("cancel_damping", &cancel_damping);
+    a->Visit("cancel_restoring", &cancel_restoring);
+    a->Visit("constant", &constant);
+    a->Visit("sinusoids", &sinusoids);
+    a->Visit("hold", &hold);
+  }
+};
+
+struct VirtualVehicleSegmentConfig {
+  using IsConfigStruct = void;
+  double start = 0.0;
+  VirtualVehicleInputConfig surge, pitch, yaw;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("start", &start, kRequired);
+    a->Visit("surge", &surge);
+    a->Visit("pitch", &pitch);
+    a->Visit("yaw", &yaw);
+  }
+};
+
+struct VirtualVehicleConfig {
+  using IsConfigStruct = void;
+  static constexpr const char* kType = "virtual_vehicle";
+  VirtualVehicleModelConfig model;
+  Vector3 position = Vector3::Zero();
+  double theta = 0.0;
+  double psi = 0.0;
+  std::vector<double> velocity = {0.0, 0.0, 0.0, 0.0, 0.0};  ///< (u, v, w, q, r)
+  std::vector<VirtualVehicleSegmentConfig> segments;
+  double duration = 0.0;
+  double dt = 0.01;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("model", &model);
+    a->Visit("position", &position);
+    a->Visit("theta", &theta);
+    a->Visit("psi", &psi);
+    a->Visit("velocity", &velocity);
+    a->Visit("segments", &segments, kRequired);
+    a->Visit("duration", &duration, kRequired);
+    a->Visit("dt", &dt);
+  }
+};
+
+using TrajectoryConfig = std::variant<SumOfSinusoidsConfig, HelixConfig, CosinePathConfig, StraightLineConfig,
+                                      ConstantPoseConfig, VirtualVehicleConfig>;
 
 struct StageConfig {
   using IsConfigStruct = void;

@@ -1,5 +1,6 @@
 #include "scenario/factories.hpp"
 #include "uvtrack/reference/trajectories.hpp"
+#include "uvtrack/reference/virtual_vehicle.hpp"
 
 namespace uvtrack::scenario {
 
@@ -62,6 +63,47 @@ std::shared_ptr<const reference::Trajectory> BuildTrajectory(const TrajectoryCon
       p.duration = l->duration;
       p.attitude = l->attitude;
       return std::make_shared<StraightLine>(p);
+    }
+    if (const auto* vv = std::get_if<VirtualVehicleConfig>(&c)) {
+      VirtualVehicleParams p;
+      const auto& m = vv->model;
+      p.model = {m.m11, m.m22, m.m33, m.m55, m.m66, m.d11, m.d22, m.d33, m.d55, m.d66, m.restoring};
+      p.position = vv->position;
+      p.theta = vv->theta;
+      p.psi = vv->psi;
+      if (vv->velocity.size() != 5) map.Fail(path + ".velocity", "expected 5 values (u, v, w, q, r)");
+      for (int i = 0; i < 5; ++i) p.velocity[i] = vv->velocity[i];
+      p.duration = vv->duration;
+      p.dt = vv->dt;
+      for (std::size_t i = 0; i < vv->segments.size(); ++i) {
+        const auto& sc = vv->segments[i];
+        const std::string sp = path + ".segments[" + std::to_string(i) + "]";
+        VirtualVehicleSegment seg;
+        seg.start = sc.start;
+        auto input = [&](const VirtualVehicleInputConfig& ic, const std::string& ip) {
+          VirtualVehicleInput in;
+          in.cancel_coriolis = ic.cancel_coriolis;
+          in.cancel_damping = ic.cancel_damping;
+          in.cancel_restoring = ic.cancel_restoring;
+          in.constant = ic.constant;
+          for (std::size_t j = 0; j < ic.sinusoids.size(); ++j) {
+            const auto& t = ic.sinusoids[j];
+            const std::string tp = ip + ".sinusoids[" + std::to_string(j) + "]";
+            if (t.omega.has_value() == t.period.has_value()) map.Fail(tp, "give exactly one of omega (rad/s) or period (s)");
+            if (t.period && !(*t.period > 0.0)) map.Fail(tp + ".period", "period must be > 0 s");
+            const double omega = t.period ? reference::OmegaFromPeriod(*t.period) : *t.omega;
+            if (!(omega > 0.0)) map.Fail(tp + ".omega", "omega must be > 0 rad/s");
+            in.sinusoids.push_back({t.amplitude, omega, t.phase});
+          }
+          if (ic.hold) in.hold = VirtualVehicleHold{ic.hold->target, ic.hold->kp, ic.hold->kd};
+          return in;
+        };
+        seg.surge = input(sc.surge, sp + ".surge");
+        seg.pitch = input(sc.pitch, sp + ".pitch");
+        seg.yaw = input(sc.yaw, sp + ".yaw");
+        p.segments.push_back(seg);
+      }
+      return std::make_shared<VirtualVehicle>(std::move(p));
     }
     const auto& k = std::get<ConstantPoseConfig>(c);
     ConstantParams p;
@@ -127,6 +169,7 @@ std::vector<std::pair<std::string, std::string>> TrajectoryTypes() {
       {"cosine_path", "p0 + v t + A cos(omega t + phase) (seed 003 eq. 35)"},
       {"straight_line", "p0 + v t, optionally holding the end point after a duration"},
       {"constant", "a fixed pose (station keeping)"},
+      {"virtual_vehicle", "5-DOF AUV model driven by a schedule of reference inputs, integrated once (seed 004 eq. 3)"},
   };
 }
 

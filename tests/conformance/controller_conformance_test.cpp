@@ -18,6 +18,7 @@
 #include "uvtrack/control/controller.hpp"
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/control/seed3_ntsmc.hpp"
+#include "uvtrack/control/seed4_backstepping.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
 #include "uvtrack/math/rotations.hpp"
 #include "uvtrack/model/dynamics.hpp"
@@ -120,6 +121,13 @@ ComputedTorqueParams CtGains() {
   return p;
 }
 
+/// Seed 004 controller with the defaults and estimates at 30 % of seed4_auv (the paper's setting).
+std::shared_ptr<const Controller> Seed4Default(const ControlContext& ctx) {
+  Seed4BacksteppingParams p;
+  SetSeed4EstimatesFromNominal(Seed4ParamsOf(scenario::LoadVehicle("seed4_auv").params), 0.3, 0.1, 3.0, &p);
+  return std::make_shared<Seed4Backstepping>(p, ctx);
+}
+
 std::vector<Case> Factories() {
   const ControlContext rov = ContextOf(BlueRov2HeavyActuation());
   ControlContext rov4 = rov;  // surge, sway, heave, yaw (passively stable roll/pitch)
@@ -147,6 +155,7 @@ std::vector<Case> Factories() {
       {"torpedo_autopilot_los", auv, std::make_shared<TorpedoAutopilot>(TorpedoAutopilotParams{}, auv)},
       {"torpedo_autopilot_fixed", auv, std::make_shared<TorpedoAutopilot>(tp_fixed, auv)},
       {"seed3_ntsmc", s3, control::MakeSeed3Controller({}, s3, scenario::LoadVehicle("seed3_auv").params)},
+      {"seed4_backstepping", s3, Seed4Default(s3)},
       {"cascade_test_loops", rov4,
        std::make_shared<CascadeController>(std::make_shared<TestKinematicLoop>(k_outer),
                                            std::make_shared<TestDynamicLoop>(k_inner, BlueRov2Heavy(), rov4.actuated))},
