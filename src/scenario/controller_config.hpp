@@ -7,20 +7,10 @@
 #include <vector>
 
 #include "scenario/archive.hpp"
+#include "scenario/nominal_fields.hpp"
+#include "scenario/se3_controller_config.hpp"
 
 namespace uvtrack::scenario {
-
-/// Where a model-based controller's nominal model comes from. Default: the scenario's vehicle as
-/// described (never the perturbed plant).
-struct NominalModelFields {
-  std::optional<std::string> nominal_vehicle;  ///< another vehicle name or path
-  YAML::Node nominal_overrides;                ///< partial vehicle mapping merged into the nominal
-  template <class A>
-  void SerializeNominal(A* a) {
-    a->Visit("nominal_vehicle", &nominal_vehicle);
-    a->Visit("nominal_overrides", &nominal_overrides);
-  }
-};
 
 struct PidConfig : NominalModelFields {
   using IsConfigStruct = void;
@@ -182,7 +172,7 @@ struct Seed4BacksteppingConfig : NominalModelFields {
   }
 };
 
-using ControllerConfig =
-    std::variant<PidConfig, ComputedTorqueConfig, TorpedoAutopilotConfig, Seed3NtsmcConfig, Seed4BacksteppingConfig>;
+using ControllerConfig = std::variant<PidConfig, ComputedTorqueConfig, TorpedoAutopilotConfig, Seed3NtsmcConfig,
+                                      Seed4BacksteppingConfig, Se3PdConfig, Se3MbcConfig, Se3AmbcConfig>;
 
 }  // namespace uvtrack::scenario

@@ -54,6 +54,9 @@ std::shared_ptr<const control::Controller> BuildController(const ControllerConfi
       sp.ntsmc.f_hat_max = s3->f_hat_max;
       return control::MakeSeed3Controller(sp, ctx.control, Nominal(*s3, ctx, path));
     }
+    if (const auto* e = std::get_if<Se3PdConfig>(&c)) return BuildSe3Pd(*e, ctx.control);
+    if (const auto* e = std::get_if<Se3MbcConfig>(&c)) return BuildSe3Mbc(*e, ctx.control, Nominal(*e, ctx, path), map, path);
+    if (const auto* e = std::get_if<Se3AmbcConfig>(&c)) return BuildSe3Ambc(*e, ctx.control, Nominal(*e, ctx, path), map, path);
     if (const auto* s4 = std::get_if<Seed4BacksteppingConfig>(&c)) {
       control::Seed4BacksteppingParams sp;
       sp.delta0 = s4->delta0;
@@ -132,6 +135,9 @@ std::vector<std::pair<std::string, std::string>> ControllerTypes() {
       {"seed3_ntsmc", "seed 003: virtual-velocity backstepping (eq. 10) + adaptive non-singular terminal SMC"},
       {"seed4_backstepping",
        "seed 004: adaptive backstepping, tanh-bounded virtual controls, projected parameter estimates (surge/pitch/yaw)"},
+      {"se3_pd", "seed 000: PD control in exponential coordinates on SE(3) (PDC)"},
+      {"se3_mbc", "seed 000: model-based control on SE(3) with known parameters (Theorem 1.1, eq. 6)"},
+      {"se3_ambc", "seed 000: adaptive model-based control on SE(3), 16 or 241 parameters (Theorem 2.1, eqs. 9-10)"},
   };
 }
 

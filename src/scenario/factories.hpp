@@ -39,6 +39,15 @@ struct ControllerBuildContext {
 std::shared_ptr<const control::Controller> BuildController(const ControllerConfig& c, const ControllerBuildContext& ctx,
                                                            const SourceMap& map, const std::string& path);
 
+// The seed-000 exponential-coordinate controllers (se3_controller_factory.cpp).
+std::shared_ptr<const control::Controller> BuildSe3Pd(const Se3PdConfig& c, const control::ControlContext& ctx);
+std::shared_ptr<const control::Controller> BuildSe3Mbc(const Se3MbcConfig& c, const control::ControlContext& ctx,
+                                                       const model::VehicleParams& nominal, const SourceMap& map,
+                                                       const std::string& path);
+std::shared_ptr<const control::Controller> BuildSe3Ambc(const Se3AmbcConfig& c, const control::ControlContext& ctx,
+                                                        const model::VehicleParams& nominal, const SourceMap& map,
+                                                        const std::string& path);
+
 /// Every controller type tag with a one-line description (for `uvtrack list controllers`).
 std::vector<std::pair<std::string, std::string>> ControllerTypes();
 /// Every trajectory type tag with a one-line description.

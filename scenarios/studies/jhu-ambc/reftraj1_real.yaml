@@ -1,0 +1,48 @@
+# Seed 000 (JHU ROV) Sec. III-C, first experiment: AMBC (Theorem 2.1, 16-parameter uncoupled
+# model) tracks RefTraj1 (Table I) with the gains of Sec. III-C, estimates initialized at the
+# previously identified values (the jhu_rov vehicle = Tables II "Init" and V), and "real"
+# thrusters: propeller-speed lag and the 5 N reversal stiction of Fig. 3 on the assumed
+# six-thruster layout. The paper ran two hours. Part of `uvtrack reproduce jhu-ambc`.
+name: jhu_reftraj1_real
+description: >-
+  JHU ROV, AMBC (16 parameters, Sec. III-C gains) on RefTraj1 with real thrusters (reversal
+  stiction), two hours.
+vehicle: jhu_rov
+actuation_file: jhu_rov_thrusters
+actuation_overrides: {dynamics: propeller_speed, reversal_threshold: 5.0}
+sensors: {enabled: true}
+reference:
+  attitude: trajectory
+  trajectory:
+    # Table I RefTraj1: every DOF a single cosine a cos(w t) = a sin(w t + pi/2); the depth offset
+    # (2 m, mid-tank) is our choice, the paper gives none.
+    type: sum_of_sinusoids
+    x: {terms: [{amplitude: 0.50, omega: 0.242, phase: 1.5707963267948966}]}
+    y: {terms: [{amplitude: 0.50, omega: 0.210, phase: 1.5707963267948966}]}
+    z: {offset: 2.0, terms: [{amplitude: 0.30, omega: 0.185, phase: 1.5707963267948966}]}
+    phi: {terms: [{amplitude: 0.12042771838760873, omega: 0.5, phase: 1.5707963267948966}]}
+    theta: {terms: [{amplitude: 0.15009831567151233, omega: 0.6, phase: 1.5707963267948966}]}
+    psi: {terms: [{amplitude: 2.356194490192345, omega: 0.210, phase: 1.5707963267948966}]}
+controllers:
+  - name: ambc
+    type: se3_ambc
+    kp: 300
+    kd: 100
+    # Not given in the paper; below Theorem 2.1's bound for jhu_rov (0.079 with c = 1.2, see
+    # docs/controllers/se3_adaptive.md) with a margin.
+    epsilon: 0.05
+    gains:   # Sec. III-C: gamma_m = 1000, gamma_d = 5000, gamma_g = gamma_b1 = gamma_b2 = 0.5, gamma_b3 = 10
+      m: [1000, 1000, 1000, 1000, 1000, 1000]
+      d: [5000, 5000, 5000, 5000, 5000, 5000]
+      g: 0.5
+      b: [0.5, 0.5, 10.0]
+    initial: {from: nominal}
+simulation:
+  dt: 0.01
+  control_period: 0.01
+  duration: 7200.0
+  log_period: 0.5
+initial_state:
+  position: [0.5, 0.5, 2.3]
+  attitude: [0.12042771838760873, 0.15009831567151233, 2.356194490192345]
+seed: 0
