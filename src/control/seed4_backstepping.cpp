@@ -142,9 +142,9 @@ void Kin(const Seed4BacksteppingParams& p, const KinIn& in, KinOut* o) {
   const D3 F1 = -in.psid_dot + (d1 * (in.v - ay - ye * rest / vp2)) / vp1;
   const D3 F2 = -in.thd_dot - (d2 * (in.w - az - ze * rest / vp2)) / vp2b;
   // Eq. (10): r^d, q^d with tanh-saturated stabilizing parts r2 = -c1 tanh(z1)/g1, q2 = -c2 tanh(z2)/g2q.
-  const D3 r2 = -p.c1 * tanh(z1) / g1;
+  const D3 r2 = -p.c1 * (p.saturate ? tanh(z1) : z1) / g1;
   const D3 r_dv = r2 - (k1u * u_dv + F1) / g1;
-  const D3 q2 = -p.c2 * tanh(z2) / g2q;
+  const D3 q2 = -p.c2 * (p.saturate ? tanh(z2) : z2) / g2q;
   const D3 q_dv = q2 - (g2r * r_dv + k2u * u_dv + F2) / g2q;
   *o = KinOut{xe, ye, ze, the, pse, z1, z2, g1, k1u, g2q, g2r, k2u, F1, F2, u_dv, q_dv, r_dv, q2, r2};
 }
@@ -311,7 +311,8 @@ void Seed4Backstepping::Compute(const ControlInput& in, ControllerState* state, 
   ComputeKinematics(x, ref, &k);
   const double u = x.nu[0], v = x.nu[1], w = x.nu[2], q = x.nu[4], r = x.nu[5];
   const double u_t = u - k.u_d_virtual, q_t = q - k.q_d_virtual, r_t = r - k.r_d_virtual;  // eq. (9)
-  const double tu = std::tanh(u_t), tq = std::tanh(q_t), tr = std::tanh(r_t);
+  const bool sat = p_.saturate;
+  const double tu = sat ? std::tanh(u_t) : u_t, tq = sat ? std::tanh(q_t) : q_t, tr = sat ? std::tanh(r_t) : r_t;
   const Seed4ParamVector& th = s->theta_hat;
   // Regressors of eq. (12) (header comment). v_dot, w_dot of eq. (2) enter the derivatives of q^d,
   // r^d: m v_dot = -m11 u r - d22 v etc., hence the products m55 m11/m22, ... in theta_q, theta_r.

@@ -143,6 +143,7 @@ struct Seed4BacksteppingConfig : NominalModelFields {
   Vector3 rho = Vector3(2.0, 10.0, 10.0);
   Vector3 gamma = Vector3::Constant(0.5);
   double pitch_limit = 1.4;
+  bool saturate = true;  ///< false: identity in place of every tanh (comparison only)
   /// Initial estimates = initial_fraction * the nominal model's parameter vector (paper: 30 %).
   double initial_fraction = 0.3;
   /// Projection box per parameter: [box_fraction_min, box_fraction_max] * nominal (ordered).
@@ -162,6 +163,7 @@ struct Seed4BacksteppingConfig : NominalModelFields {
     a->Visit("rho", &rho);
     a->Visit("gamma", &gamma);
     a->Visit("pitch_limit", &pitch_limit);
+    a->Visit("saturate", &saturate);
     a->Visit("initial_fraction", &initial_fraction);
     a->Visit("box_fraction_min", &box_fraction_min);
     a->Visit("box_fraction_max", &box_fraction_max);

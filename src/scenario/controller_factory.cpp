@@ -67,6 +67,7 @@ std::shared_ptr<const control::Controller> BuildController(const ControllerConfi
       sp.rho = s4->rho;
       sp.gamma = s4->gamma;
       sp.pitch_limit = s4->pitch_limit;
+      sp.saturate = s4->saturate;
       const control::Seed4ParamVector nominal = control::Seed4ParamsOf(Nominal(*s4, ctx, path));
       control::SetSeed4EstimatesFromNominal(nominal, s4->initial_fraction, s4->box_fraction_min,
                                             s4->box_fraction_max, &sp);

@@ -15,6 +15,7 @@ namespace uvtrack::study {
 namespace internal {
 // One function per study (src/study/<study>.cpp).
 StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx);
+StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -33,6 +34,11 @@ const std::vector<Entry>& Registry() {
         "adaptive non-singular terminal SMC (seed 003)",
         "seed 003: spiral (eq. 34) and cosine (eq. 35) cases of seed3_auv, tanh vs sign, seed sweep"},
        internal::RunUnderactuatedNtsmc},
+      {{"adaptive-backstepping",
+        "Rezazadegan, Shojaei (2013), An adaptive control scheme for 6-DOF control of an AUV using saturation "
+        "functions (seed 004)",
+        "seed 004: virtual-vehicle reference (line, then helix), adaptive backstepping with tanh and projection vs without tanh"},
+       internal::RunAdaptiveBackstepping},
   };
   return entries;
 }

@@ -68,6 +68,11 @@ struct Seed4BacksteppingParams {
   /// Pitch guard: theta is clamped to [-pitch_limit, pitch_limit] before cos(theta), tan(theta) are
   /// evaluated. 0 < pitch_limit < pi/2, rad.
   double pitch_limit = 1.4;
+  /// true (the paper): the stabilizing terms use tanh(z1), tanh(z2) in (10) and tanh of the
+  /// velocity errors in (12). false: the same law with identity in place of every tanh (plain
+  /// adaptive backstepping, for the comparison of the paper's claim that the saturation functions
+  /// keep the inputs bounded); the normalisations by varpi of (6) and (9) stay.
+  bool saturate = true;
 };
 
 /// Builds the parameter part of Seed4BacksteppingParams from a nominal model: initial =

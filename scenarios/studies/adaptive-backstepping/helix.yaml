@@ -4,8 +4,9 @@
 # 150 s, then a helix-like climbing turn), starting from the paper's initial state
 # eta(0) = (-50, 80, 0) m at rest, with initial parameter estimates at 30 % of the true values
 # (the nominal model is the plant: no perturbation). Readings of the garbled schedule, initial
-# conditions and gains: docs/controllers/seed4_backstepping.md. This is a scenario, not a
-# reproduction study (the paper's figures are not in the extraction).
+# conditions and gains: docs/controllers/seed4_backstepping.md. The case of
+# `uvtrack reproduce adaptive-backstepping` (docs/studies/adaptive-backstepping.md); the second
+# controller is the same law with identity in place of every tanh (our comparison, not the paper's).
 name: seed4_helix
 description: >-
   seed4_auv tracks the seed-004 virtual vehicle (straight line, then helix) with the adaptive
@@ -42,6 +43,10 @@ controllers:
   - name: backstepping
     type: seed4_backstepping
     initial_fraction: 0.3             # paper: initial estimates 30 % of the true values
+  - name: backstepping_unsaturated
+    type: seed4_backstepping
+    initial_fraction: 0.3
+    saturate: false
 simulation:
   dt: 0.01
   control_period: 0.01

@@ -1,0 +1,293 @@
+// Reproduction study of seed 004 (docs/studies/adaptive-backstepping.md).
+//
+// Rezazadegan & Shojaei (2013): an underactuated AUV (surge force, pitch and yaw torque; roll
+// neglected) tracks a virtual vehicle (eq. 3: straight line, then helix) with adaptive
+// backstepping, tanh-bounded virtual controls and projected parameter estimates starting at 30 %
+// of the true values. The paper reports figures only and states: position and orientation errors
+// converge asymptotically (Fig. 3), the estimates stay bounded (projection), and the saturation
+// functions keep the inputs bounded. These become three checks with criteria fixed below.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "study/study_internal.hpp"
+#include "uvtrack/control/seed4_backstepping.hpp"
+#include "uvtrack/metrics/metrics.hpp"
+
+namespace uvtrack::study::internal {
+
+namespace {
+
+constexpr const char* kStudy = "adaptive-backstepping";
+constexpr const char* kSat = "backstepping";
+constexpr const char* kLin = "backstepping_unsaturated";
+
+// Criteria (fixed before evaluation; docs/studies/adaptive-backstepping.md §3).
+constexpr double kFinalFraction = 0.01;  // converged: |e_i(end)| <= 1 % of max_t |e_i(t)|, each of 5 errors
+// The scenario's projection box and initial estimates (helix.yaml uses the controller defaults).
+constexpr double kInitialFraction = 0.3, kBoxMin = 0.1, kBoxMax = 3.0;
+
+const std::vector<std::string> kErrors = {"x_e", "y_e", "z_e", "theta_e", "psi_e"};
+
+struct ErrorNumbers {
+  double initial = 0.0, peak = 0.0, final_value = 0.0, t5 = std::nan("");
+};
+
+ErrorNumbers Analyse(const sim::Log& log, const std::string& name) {
+  const std::string col = "tel." + name;
+  ErrorNumbers n;
+  const auto& e = log.column(col);
+  n.initial = e.front();
+  n.final_value = e.back();
+  n.peak = ColumnMaxAbs(log, col);
+  if (std::abs(n.initial) > 0.0) {
+    const auto t = metrics::SettlingTimeRelative(log, col, 0.05);
+    if (t) n.t5 = *t;
+  }
+  return n;
+}
+
+}  // namespace
+
+StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
+  StudyContent out;
+  out.paper =
+      "F. Rezazadegan, K. Shojaei (2013), An Adaptive Control Scheme for 6-DOF Control of an AUV Using Saturation "
+      "Functions, ICICS 2013, Singapore (seed 004)";
+  out.summary_md =
+      "The paper simulates a 5-DOF underactuated AUV (surge force, pitch and yaw torque) tracking a virtual vehicle "
+      "(eq. 3) driven by reference inputs that give a straight line and then a helix, with adaptive backstepping "
+      "(eqs. 4-15): tanh-bounded virtual controls and a projection-based adaptive law whose estimates start at 30 % "
+      "of the true values. It reports figures only (paths, errors, inputs, estimates) and claims asymptotic "
+      "convergence, bounded estimates and bounded inputs. We run its case with `seed4_auv`, our readings of the "
+      "garbled reference schedule, initial conditions and gains (the extraction prints no gain values; "
+      "docs/controllers/seed4_backstepping.md), and, for the input claim, the same law with identity in place of "
+      "every tanh.";
+
+  const scenario::Scenario s = LoadStudyScenario(kStudy, "helix.yaml");
+  const CaseRuns c = RunCase(ctx, "helix", s);
+  out.runs = c.results.size();
+  for (const auto& r : c.results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  const sim::RunResult& rs = c.results[c.index(kSat)];
+  const sim::RunResult& rl = c.results[c.index(kLin)];
+  const bool ok_s = rs.status == sim::RunStatus::kReachedEnd, ok_l = rl.status == sim::RunStatus::kReachedEnd;
+  // Diagnostic case (ours): the plant without the higher-order sway/heave damping that eq. (2), the
+  // virtual vehicle and the controller do not model, i.e. plant = design model.
+  const scenario::Scenario sm = LoadStudyScenario(
+      kStudy, "helix.yaml", {"vehicle_overrides.damping.quadratic=[0,0,0,0,0,0]", "vehicle_overrides.damping.terms=[]"});
+  const CaseRuns cm = RunCase(ctx, "helix_design_model_plant", sm);
+  out.runs += cm.results.size();
+  for (const auto& r : cm.results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  const sim::RunResult& rm = cm.results[cm.index(kSat)];
+
+  // ---- tracking errors ----
+  std::vector<ErrorNumbers> en, em;
+  for (const auto& e : kErrors) em.push_back(Analyse(rm.log, e));
+  bool converged = ok_s;
+  double worst_ratio = 0.0;
+  std::string worst_name;
+  for (const auto& e : kErrors) {
+    en.push_back(Analyse(rs.log, e));
+    const double ratio = en.back().peak > 0.0 ? std::abs(en.back().final_value) / en.back().peak : 0.0;
+    if (ratio > worst_ratio || worst_name.empty()) {
+      worst_ratio = ratio;
+      worst_name = e;
+    }
+    converged = converged && ratio <= kFinalFraction;
+  }
+  {
+    Check ch;
+    ch.name = "tracking_errors_converge";
+    ch.description =
+        "Largest ratio |e_i(end)| / max_t |e_i(t)| over the five errors x_e, y_e, z_e (eq. 4, vehicle frame), theta_e, "
+        "psi_e of the paper's (saturated) controller; the run is 600 s.";
+    ch.paper_value = 0.0;
+    ch.paper_text = "position and orientation tracking errors converge asymptotically to zero (Fig. 3)";
+    ch.ours = worst_ratio;
+    ch.unit = "(fraction)";
+    ch.tolerance = "each error ends below 1 % of its largest excursion (ours <= 0.01)";
+    ch.pass = converged;
+    std::ostringstream note;
+    note << "Worst: " << worst_name << ". Time to stay within 5 % of the initial error: x_e " << Num(en[0].t5) << " s, y_e "
+         << Num(en[1].t5) << " s, z_e " << Num(en[2].t5)
+         << " s (theta_e, psi_e start at 0). Final values: x_e " << Num(en[0].final_value, 3) << " m, y_e "
+         << Num(en[1].final_value, 3) << " m, z_e " << Num(en[2].final_value, 3) << " m, theta_e "
+         << Num(en[3].final_value, 3) << " rad, psi_e " << Num(en[4].final_value, 3)
+         << " rad. With the plant reduced to the design model (no higher-order sway/heave damping, case "
+            "helix_design_model_plant) the final errors are y_e "
+         << Num(em[1].final_value, 3) << " m, psi_e " << Num(em[4].final_value, 3)
+         << " rad: the residual is the unmodelled damping, not the control law.";
+    ch.note = note.str();
+    out.checks.push_back(ch);
+  }
+
+  // ---- projection box (recomputed independently of the controller) ----
+  control::Seed4BacksteppingParams bp;
+  const control::Seed4ParamVector truth = control::Seed4ParamsOf(s.nominal_params());
+  control::SetSeed4EstimatesFromNominal(truth, kInitialFraction, kBoxMin, kBoxMax, &bp);
+  const auto& names = control::Seed4ParamNames();
+  double worst_violation = 0.0;
+  int on_box_at_end = 0;
+  output::Json estimates = output::Json::Object();
+  for (int i = 0; i < control::kSeed4NumParams; ++i) {
+    const std::string col = std::string("tel.hat.") + names[static_cast<std::size_t>(i)];
+    const auto& v = rs.log.column(col);
+    const double lo = bp.theta_min[static_cast<std::size_t>(i)], hi = bp.theta_max[static_cast<std::size_t>(i)];
+    const double scale = std::max(std::abs(lo), std::abs(hi));
+    for (double x : v) worst_violation = std::max(worst_violation, std::max(lo - x, x - hi) / scale);
+    if (v.back() <= lo || v.back() >= hi) ++on_box_at_end;
+    output::Json e = output::Json::Object();
+    e.Set("initial", v.front());
+    e.Set("final", v.back());
+    e.Set("true", truth[static_cast<std::size_t>(i)]);
+    e.Set("box_min", lo);
+    e.Set("box_max", hi);
+    estimates.Set(names[static_cast<std::size_t>(i)], e);
+  }
+  worst_violation = std::max(0.0, worst_violation);
+  {
+    Check ch;
+    ch.name = "estimates_bounded";
+    ch.description =
+        "Largest excursion of any of the 19 estimates outside its projection box [0.1, 3] x nominal, relative to the "
+        "box size, over the whole run (box recomputed from the nominal model, not read from the controller).";
+    ch.paper_value = 0.0;
+    ch.paper_text = "projection keeps the estimates bounded and avoids parameter drift";
+    ch.ours = worst_violation;
+    ch.unit = "(fraction)";
+    ch.tolerance = "ours == 0 (projection is exact)";
+    ch.pass = worst_violation == 0.0;
+    double max_hits = 0.0;
+    for (double h : rs.log.column("tel.box_hits")) max_hits = std::max(max_hits, h);
+    ch.note = "At most " + Num(max_hits) + " estimates on the box at once; " + std::to_string(on_box_at_end) +
+              " at the end. The estimates need not converge to the true values (no persistent excitation).";
+    out.checks.push_back(ch);
+  }
+
+  // ---- inputs: saturated vs unsaturated law ----
+  const char* tau_cols[3] = {"tau.X", "tau.M", "tau.N"};
+  double peak_s[3], peak_l[3];
+  double worst = 0.0;
+  bool smaller = ok_s && ok_l;
+  for (int i = 0; i < 3; ++i) {
+    peak_s[i] = ColumnMaxAbs(rs.log, tau_cols[i]);
+    peak_l[i] = ColumnMaxAbs(rl.log, tau_cols[i]);
+    worst = std::max(worst, peak_s[i] / peak_l[i]);
+    smaller = smaller && peak_s[i] < peak_l[i];
+  }
+  {
+    Check ch;
+    ch.name = "inputs_bounded";
+    ch.description =
+        "Largest ratio over (tau_u, tau_q, tau_r) of the peak |input| of the paper's controller to the peak of the same "
+        "law with identity in place of every tanh, same case.";
+    ch.paper_text = "saturation functions are used to avoid actuator saturation; control signals are bounded";
+    ch.ours = worst;
+    ch.unit = "(fraction)";
+    ch.tolerance = "ours < 1: every input peak is lower with the saturation functions";
+    ch.pass = smaller;
+    ch.note = "Peaks with tanh: tau_u " + Num(peak_s[0]) + " N, tau_q " + Num(peak_s[1]) + " N m, tau_r " +
+              Num(peak_s[2]) + " N m; without: " + Num(peak_l[0]) + " N, " + Num(peak_l[1]) + " N m, " + Num(peak_l[2]) +
+              " N m. The paper gives no input limits, so none are imposed.";
+    out.checks.push_back(ch);
+  }
+
+  // ---- details and report body ----
+  output::Json errs = output::Json::Object();
+  for (std::size_t i = 0; i < kErrors.size(); ++i) {
+    output::Json e = output::Json::Object();
+    e.Set("initial", en[i].initial);
+    e.Set("peak_abs", en[i].peak);
+    e.Set("final", en[i].final_value);
+    e.Set("time_to_5pct_s", en[i].t5);
+    errs.Set(kErrors[i], e);
+  }
+  out.details.Set("errors", errs);
+  output::Json errs_m = output::Json::Object();
+  for (std::size_t i = 0; i < kErrors.size(); ++i) {
+    output::Json e = output::Json::Object();
+    e.Set("peak_abs", em[i].peak);
+    e.Set("final", em[i].final_value);
+    errs_m.Set(kErrors[i], e);
+  }
+  out.details.Set("errors_design_model_plant", errs_m);
+  out.details.Set("estimates", estimates);
+  output::Json peaks = output::Json::Object();
+  for (int i = 0; i < 3; ++i) {
+    output::Json p = output::Json::Object();
+    p.Set("saturated", peak_s[i]);
+    p.Set("unsaturated", peak_l[i]);
+    peaks.Set(tau_cols[i], p);
+  }
+  out.details.Set("input_peaks", peaks);
+
+  std::ostringstream md;
+  md << "## Setup\n\n`scenarios/studies/" << kStudy << "/helix.yaml`:\n\n";
+  for (const auto& e : s.EffectSummary()) md << "- " << e << "\n";
+  md << "\n## Tracking errors (paper's controller)\n\n| error | initial | max abs | time to 5 % | final |\n|---|---|---|---|---|\n";
+  const char* units[5] = {"m", "m", "m", "rad", "rad"};
+  for (std::size_t i = 0; i < kErrors.size(); ++i) {
+    md << "| " << kErrors[i] << " | " << Num(en[i].initial) << " " << units[i] << " | " << Num(en[i].peak) << " | "
+       << (std::isnan(en[i].t5) ? std::string("— (starts at 0)") : Num(en[i].t5) + " s") << " | "
+       << Num(en[i].final_value, 3) << " |\n";
+  }
+  md << "\nSame, plant reduced to the design model (case `helix_design_model_plant`: `vehicle_overrides` remove "
+        "the quadratic and cubic sway/heave damping):\n\n| error | max abs | final |\n|---|---|---|\n";
+  for (std::size_t i = 0; i < kErrors.size(); ++i) {
+    md << "| " << kErrors[i] << " | " << Num(em[i].peak) << " | " << Num(em[i].final_value, 3) << " |\n";
+  }
+  md << "\n## Estimates (initial 30 % of the nominal = true values; box [0.1, 3] x nominal)\n\n"
+     << "| parameter | true | initial | final | box |\n|---|---|---|---|---|\n";
+  for (int i = 0; i < control::kSeed4NumParams; ++i) {
+    const auto& v = rs.log.column(std::string("tel.hat.") + names[static_cast<std::size_t>(i)]);
+    md << "| " << names[static_cast<std::size_t>(i)] << " | " << Num(truth[static_cast<std::size_t>(i)]) << " | "
+       << Num(v.front()) << " | " << Num(v.back()) << " | [" << Num(bp.theta_min[static_cast<std::size_t>(i)]) << ", "
+       << Num(bp.theta_max[static_cast<std::size_t>(i)]) << "] |\n";
+  }
+  md << "\n(\"true\" = the parameter vector of the plant's eq. (2) model, which the estimates would reach only "
+        "with persistent excitation.)\n\n";
+  md << "## Where we differ from the paper, and why\n\n"
+     << "- **No gains, schedule or initial conditions can be read with certainty.** The extraction prints no gain "
+        "values; ours are chosen (docs/controllers/seed4_backstepping.md). The reference initial state "
+        "[0, 0, -20, 0, 0, 30, 0, 0, 0, 0] is read as (x, y, z, theta, psi, u, v, w, q, r) with u_d(0) = 30 m/s (the "
+        "other reading, psi_d(0) = 30 and u_d(0) = 0, violates the paper's Assumption 1, u_d >= u_d,min > 0); the "
+        "reference then slows to 5 m/s under tau_ud = ... + 5 d11. The large input peaks come from accelerating "
+        "towards that reference with 30 % estimates.\n"
+     << "- **Plant and controller model.** The plant has the listed higher-order sway/heave damping "
+        "(docs/vehicles/seed4_auv.md); the virtual vehicle and the controller use only the constant d_ii, as eq. (2) "
+        "is printed. This mismatch is what leaves the small heading and sway offsets in the turn.\n"
+     << "- **Figures only.** The paper gives no numbers to compare; each criterion says how its statement became a "
+        "number.\n\n";
+  output::TelemetryPlot errors_plot;
+  errors_plot.name = "tracking_errors";
+  errors_plot.title = "tracking errors x_e, y_e, z_e, theta_e, psi_e (eq. 4; Fig. 3)";
+  for (const auto& e : kErrors) errors_plot.columns.push_back("tel." + e);
+  errors_plot.panels = true;
+  output::TelemetryPlot est_plot;
+  est_plot.name = "parameter_estimates";
+  est_plot.title = "selected estimates (30 % start, projection box)";
+  est_plot.columns = {"tel.hat.u.m11", "tel.hat.u.d11", "tel.hat.q.m55", "tel.hat.q.G", "tel.hat.r.m66", "tel.hat.r.d66"};
+  est_plot.panels = true;
+  for (const auto& col : est_plot.columns) {
+    for (int i = 0; i < control::kSeed4NumParams; ++i) {
+      if (col == std::string("tel.hat.") + names[static_cast<std::size_t>(i)]) {
+        est_plot.reference_lines.push_back({"true", truth[static_cast<std::size_t>(i)], col});
+      }
+    }
+  }
+  output::TelemetryPlot virt;
+  virt.name = "virtual_control_errors";
+  virt.title = "velocity errors to the virtual controls u~, q~, r~ (eq. 9)";
+  virt.columns = {"tel.u_tilde", "tel.q_tilde", "tel.r_tilde"};
+  virt.panels = true;
+  md << "## Figures\n\nBoth controllers overlaid (`backstepping` = the paper's, `backstepping_unsaturated` = identity "
+        "instead of tanh).\n\n";
+  md << FigureLines(CaseFigures(ctx, c,
+                                {output::Figure::kPath3d, output::Figure::kPathXy, output::Figure::kPathXz,
+                                 output::Figure::kVelocities, output::Figure::kControlInputs},
+                                {errors_plot, virt, est_plot}, "seed 004"));
+  out.body_md = md.str();
+  return out;
+}
+
+}  // namespace uvtrack::study::internal
