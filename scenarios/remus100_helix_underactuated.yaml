@@ -43,6 +43,19 @@ controllers:
           - [0, 0, 0, 0.12443, 0, 0]
           - [0, 0, 0, 0, 4.0402, 0]
           - [0, 0, 0, 0, 0, 4.0278]
+  - name: backstepping
+    type: seed4_backstepping
+    initial_fraction: 0.3
+    # Same diagonal design model as for ntsmc (eq. 2 of seed 004 is diagonal too).
+    nominal_overrides:
+      rigid_body:
+        mass_matrix:
+          - [31.029, 0, 0, 0, 0, 0]
+          - [0, 31.029, 0, 0, 0, 0]
+          - [0, 0, 31.029, 0, 0, 0]
+          - [0, 0, 0, 0.12443, 0, 0]
+          - [0, 0, 0, 0, 4.0402, 0]
+          - [0, 0, 0, 0, 0, 4.0278]
 simulation:
   dt: 0.01
   control_period: 0.02
