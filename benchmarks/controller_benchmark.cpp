@@ -5,6 +5,10 @@
 //   BM_ControllerCompute/computed_torque    BlueROV2 Heavy, default-scenario gains, nominal model
 //   BM_ControllerCompute/torpedo_autopilot  REMUS 100 on a straight line at 1.5 m/s and 10 m depth (LOS)
 //   BM_ControllerCompute/seed3_ntsmc        seed3_auv on the seed-003 spiral (eq. 34), paper's gains
+//   BM_ControllerCompute/seed4_backstepping seed4_auv on a 5 m/s helix, default gains, 19 estimates
+//   BM_ControllerCompute/se3_pd             JHU ROV on RefTraj1 (seed 000 Table I), k_p 300, k_d 100
+//   BM_ControllerCompute/se3_ambc16         same, AMBC with the 16-parameter model, Sec. III-C gains
+//   BM_ControllerCompute/se3_ambc241        same, AMBC with the 241-parameter model (diagonal K_theta)
 //   BM_ReferenceSample/<trajectory>         ReferenceGenerator::Update + Sample
 //
 // Inputs: kSamples reference samples along the trajectory (helix of scenarios/default.yaml for the
@@ -21,7 +25,10 @@
 #include "bench_common.hpp"
 #include "uvtrack/control/computed_torque.hpp"
 #include "uvtrack/control/pid.hpp"
+#include "uvtrack/control/se3_adaptive.hpp"
 #include "uvtrack/control/seed3_ntsmc.hpp"
+#include "uvtrack/control/seed4_backstepping.hpp"
+#include "uvtrack/model/se3_rigid_body.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
 #include "uvtrack/reference/reference.hpp"
 #include "uvtrack/reference/trajectories.hpp"
@@ -155,6 +162,59 @@ void BM_ControllerCompute_Seed3Ntsmc(benchmark::State& state) {
   RunCompute(state, *ctrl, TrackingInputs(*Seed3Spiral(), 150.0));
 }
 BENCHMARK(BM_ControllerCompute_Seed3Ntsmc)->Name("BM_ControllerCompute/seed3_ntsmc");
+
+void BM_ControllerCompute_Seed4Backstepping(benchmark::State& state) {
+  const scenario::VehicleInfo auv = Vehicle("seed4_auv");
+  reference::HelixParams h;  // 5 m/s on a 200 m radius, climbing 0.5 m/s
+  h.centre = Vector3(0.0, 0.0, -20.0);
+  h.radius = 200.0;
+  h.omega = 0.025;
+  h.vertical_rate = -0.5;
+  const reference::ReferenceGenerator gen(std::make_shared<reference::Helix>(h), reference::AttitudeMode::kFromVelocity);
+  control::Seed4BacksteppingParams p;
+  control::SetSeed4EstimatesFromNominal(control::Seed4ParamsOf(auv.params), 0.3, 0.1, 3.0, &p);
+  const control::Seed4Backstepping ctrl(p, ContextOf(*auv.default_actuation, 0.01));
+  RunCompute(state, ctrl, TrackingInputs(gen, 600.0));
+}
+BENCHMARK(BM_ControllerCompute_Seed4Backstepping)->Name("BM_ControllerCompute/seed4_backstepping");
+
+/// Seed 000 Table I RefTraj1 (every DOF a cosine), 2 m depth offset.
+std::shared_ptr<const reference::ReferenceGenerator> RefTraj1() {
+  reference::SumOfSinusoidsParams p;
+  const double c = 0.5 * 3.14159265358979323846, deg = 3.14159265358979323846 / 180.0;
+  const double amp[6] = {0.5, 0.5, 0.3, 6.9 * deg, 8.6 * deg, 135.0 * deg};
+  const double w[6] = {0.242, 0.210, 0.185, 0.5, 0.6, 0.210};
+  for (int i = 0; i < 6; ++i) p.dof[static_cast<std::size_t>(i)].terms = {{amp[i], w[i], c}};
+  p.dof[2].offset = 2.0;
+  return std::make_shared<reference::ReferenceGenerator>(std::make_shared<reference::SumOfSinusoids>(p),
+                                                         reference::AttitudeMode::kTrajectory);
+}
+
+void BM_ControllerCompute_Se3Pd(benchmark::State& state) {
+  const control::Se3PdController ctrl(control::Se3PdGains{}, ContextOf(actuation::GeneralizedForceActuation(actuation::GeneralizedForceParams{}), 0.01));
+  RunCompute(state, ctrl, TrackingInputs(*RefTraj1(), 600.0));
+}
+BENCHMARK(BM_ControllerCompute_Se3Pd)->Name("BM_ControllerCompute/se3_pd");
+
+void BM_ControllerCompute_Se3Ambc(benchmark::State& state, bool coupled) {
+  const model::Se3RigidBodyParams truth = model::FromVehicleParams(Vehicle("jhu_rov").params);
+  control::Se3AdaptiveParams p;
+  p.epsilon = 0.05;
+  const Eigen::VectorXd g16 =
+      control::Se3Gains16(Vector6::Constant(1000.0), Vector6::Constant(5000.0), 0.5, Vector3(0.5, 0.5, 10.0));
+  if (coupled) {
+    p.model = model::Se3ParamModel::kCoupled241;
+    p.theta0 = model::ToTheta241(truth);
+    p.gain_diag = Eigen::VectorXd::Constant(model::kTheta241Size, 100.0);
+  } else {
+    p.theta0 = model::ToTheta16(truth);
+    p.gain_diag = g16;
+  }
+  const control::Se3AdaptiveController ctrl(p, ContextOf(actuation::GeneralizedForceActuation(actuation::GeneralizedForceParams{}), 0.01));
+  RunCompute(state, ctrl, TrackingInputs(*RefTraj1(), 600.0));
+}
+BENCHMARK_CAPTURE(BM_ControllerCompute_Se3Ambc, 16, false)->Name("BM_ControllerCompute/se3_ambc16");
+BENCHMARK_CAPTURE(BM_ControllerCompute_Se3Ambc, 241, true)->Name("BM_ControllerCompute/se3_ambc241");
 
 void BM_ReferenceSample(benchmark::State& state, bool helix) {
   const auto gen = helix ? DefaultHelix() : TorpedoLine();
