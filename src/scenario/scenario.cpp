@@ -496,6 +496,12 @@ std::shared_ptr<Scenario::Impl> LoadImpl(YAML::Node root, const std::string& lab
 
   impl->environment = BuildEnvironment(cfg.environment, map);
   impl->reference = BuildReference(cfg.reference, map, "reference");
+  if (impl->reference->horizon() < impl->sim.duration) {
+    const std::string where = cfg.reference.trajectory ? "reference.trajectory.duration" : "reference.stages";
+    map.Fail(where, "the reference is computed only up to t = " + std::to_string(impl->reference->horizon()) +
+                        " s but the run lasts simulation.duration = " + std::to_string(impl->sim.duration) +
+                        " s; make the trajectory's duration at least the run's (or shorten the run)");
+  }
   impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant),
                                                     impl->actuation, impl->environment);
 

@@ -220,3 +220,27 @@ TEST(ScenarioLoad, MissingScenarioFileIsAnError) {
 
 }  // namespace
 }  // namespace uvtrack
+
+namespace uvtrack {
+namespace {
+
+// A reference integrated on a finite horizon (the seed-004 virtual vehicle) must cover the run:
+// a longer run is bad input, reported at the trajectory's duration key, not a silent extrapolation.
+TEST(ScenarioLoad, RunLongerThanTheVirtualVehicleHorizonIsRejected) {
+  const auto file = testing::SourceDir() / "scenarios/studies/adaptive-backstepping/helix.yaml";
+  EXPECT_NO_THROW(scenario::Scenario::Load(file));
+  try {
+    scenario::Scenario::Load(file, {"simulation.duration=700"});
+    FAIL() << "expected uvtrack::Error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("reference.trajectory.duration"), std::string::npos) << m;
+    EXPECT_NE(m.find("helix.yaml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("700"), std::string::npos) << m;
+  }
+  // Extending the trajectory's horizon with the run is accepted.
+  EXPECT_NO_THROW(scenario::Scenario::Load(file, {"simulation.duration=700", "reference.trajectory.duration=700"}));
+}
+
+}  // namespace
+}  // namespace uvtrack

@@ -1,6 +1,8 @@
 // ReferenceGenerator: trajectory (or piecewise stages) + attitude rule -> ReferenceSample.
 #pragma once
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +64,13 @@ class ReferenceGenerator {
   void Sample(double t, const ReferenceState& s, ReferenceSample* out) const;
 
   int num_stages() const { return static_cast<int>(stages_.size()); }
+  /// Smallest Trajectory::horizon() over the stages (in each stage's local time, which never
+  /// exceeds the run time): a run no longer than this never leaves any stage's horizon.
+  double horizon() const {
+    double h = std::numeric_limits<double>::infinity();
+    for (const auto& s : stages_) h = std::min(h, s.trajectory->horizon());
+    return h;
+  }
 
  private:
   std::vector<Stage> stages_;

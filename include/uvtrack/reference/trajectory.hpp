@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string_view>
 
@@ -28,6 +29,10 @@ class Trajectory {
   virtual std::string_view type() const = 0;
   /// Fills `out` at time t. Pure and allocation free.
   virtual void Evaluate(double t, TrajectoryPoint* out) const = 0;
+  /// Time up to which Evaluate() is the trajectory itself; beyond it a trajectory computed on a
+  /// finite horizon (e.g. the integrated virtual vehicle) only extrapolates. Infinite for the
+  /// closed-form trajectories. Scenarios reject runs longer than a stage's horizon.
+  virtual double horizon() const { return std::numeric_limits<double>::infinity(); }
 };
 
 }  // namespace uvtrack::reference

@@ -109,7 +109,7 @@ class VirtualVehicle final : public Trajectory {
   std::string_view type() const override { return "virtual_vehicle"; }
   void Evaluate(double t, TrajectoryPoint* out) const override;
   const VirtualVehicleParams& params() const { return params_; }
-  double horizon() const { return params_.duration; }
+  double horizon() const override { return params_.duration; }
 
   /// Interpolated state X(t) (t clamped to [0, horizon]).
   State StateAt(double t) const;
