@@ -15,6 +15,7 @@ namespace uvtrack::study {
 namespace internal {
 // One function per study (src/study/<study>.cpp).
 StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx);
+StudyContent RunJhuAmbc(const StudyContext& ctx);
 StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
 }  // namespace internal
 
@@ -34,6 +35,11 @@ const std::vector<Entry>& Registry() {
         "adaptive non-singular terminal SMC (seed 003)",
         "seed 003: spiral (eq. 34) and cosine (eq. 35) cases of seed3_auv, tanh vs sign, seed sweep"},
        internal::RunUnderactuatedNtsmc},
+      {{"jhu-ambc",
+        "McFarland, Whitcomb, adaptive model-based control of the JHU ROV in the presence of unmodeled thruster "
+        "dynamics (seed 000)",
+        "seed 000: AMBC drift with thrust reversals, two-step AMBC, AMBC vs PDC (Fig. 4), cross-validation (Fig. 5)"},
+       internal::RunJhuAmbc},
       {{"adaptive-backstepping",
         "Rezazadegan, Shojaei (2013), An adaptive control scheme for 6-DOF control of an AUV using saturation "
         "functions (seed 004)",

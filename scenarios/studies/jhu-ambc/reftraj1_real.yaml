@@ -1,8 +1,9 @@
 # Seed 000 (JHU ROV) Sec. III-C, first experiment: AMBC (Theorem 2.1, 16-parameter uncoupled
 # model) tracks RefTraj1 (Table I) with the gains of Sec. III-C, estimates initialized at the
-# previously identified values (the jhu_rov vehicle = Tables II "Init" and V), and "real"
-# thrusters: propeller-speed lag and the 5 N reversal stiction of Fig. 3 on the assumed
-# six-thruster layout. The paper ran two hours. Part of `uvtrack reproduce jhu-ambc`.
+# values the experiment started from (Table III m_i(t_o), d_i(t_o); Table II 'Init' g, b; the
+# plant jhu_rov = Table V / Table II 'Init' is the truth), and "real" thrusters: propeller-speed
+# lag and the 5 N reversal stiction of Fig. 3 on the assumed six-thruster layout. The paper ran two
+# hours. Part of `uvtrack reproduce jhu-ambc`.
 name: jhu_reftraj1_real
 description: >-
   JHU ROV, AMBC (16 parameters, Sec. III-C gains) on RefTraj1 with real thrusters (reversal
@@ -36,12 +37,13 @@ controllers:
       d: [5000, 5000, 5000, 5000, 5000, 5000]
       g: 0.5
       b: [0.5, 0.5, 10.0]
-    initial: {from: nominal}
+    # Table III m_i(t_o), d_i(t_o) and Table II 'Init' g, b: the values this experiment started from.
+    initial: {from: nominal, m: [583, 873, 1021, 103.5, 137.1, 106.4], d: [-1245, -1426, -3060, -728.4, -769.1, -376.2], g: 3.63, b: [1.017, 3.02, 300]}
 simulation:
   dt: 0.01
   control_period: 0.01
   duration: 7200.0
-  log_period: 0.5
+  log_period: 1.0
 initial_state:
   position: [0.5, 0.5, 2.3]
   attitude: [0.12042771838760873, 0.15009831567151233, 2.356194490192345]
