@@ -4,6 +4,7 @@
 // 1 unexpected internal error.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +12,10 @@
 
 #include "uvtrack/actuation/actuation.hpp"
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/estimation/cross_validation.hpp"
+#include "uvtrack/output/csv.hpp"
+#include "uvtrack/output/json.hpp"
+#include "uvtrack/output/staging.hpp"
 #include "uvtrack/model/dynamics.hpp"
 #include "uvtrack/model/vehicle_model.hpp"
 #include "uvtrack/scenario/runner.hpp"
@@ -128,6 +133,86 @@ int Report(const std::vector<scenario::RunSummary>& runs) {
   return code;
 }
 
+/// `uvtrack identify`: cross-validation of the parameter sets an adaptive run logged (seed 000 §III-D).
+int Identify(const std::string& estimates_csv, const std::string& recorded_csv, const std::vector<double>& times,
+             const std::string& model_name, bool linear_hold, const std::string& out_dir) {
+  if (times.empty()) {
+    std::cerr << "error: --times needs at least one time, e.g. --times 250,1000,5000\n";
+    return kExitBadInput;
+  }
+  const sim::Log adaptive = output::ReadLogCsv(estimates_csv);
+  const sim::Log recorded = output::ReadLogCsv(recorded_csv);
+  estimation::CrossValidationOptions opt;
+  if (model_name == "auto") {
+    opt.model = estimation::DetectParamModel(adaptive);
+  } else {
+    opt.model = model_name == "241" ? model::Se3ParamModel::kCoupled241 : model::Se3ParamModel::kUncoupled16;
+  }
+  if (linear_hold) opt.replay.control_hold = estimation::ForceHold::kLinear;
+  opt.keep_replays = !out_dir.empty();
+  const estimation::CrossValidationResult r = estimation::CrossValidate(adaptive, times, recorded, opt);
+
+  std::ostringstream table;
+  table << std::left << std::setw(10) << "t_est_s" << std::setw(12) << "replay";
+  for (auto st : metrics::StateMae::kStates) table << std::setw(11) << ("mae_" + std::string(st));
+  table << "\n";
+  output::Json entries = output::Json::Array();
+  for (const auto& e : r.entries) {
+    table << std::left << std::setw(10) << std::setprecision(6) << e.t_estimate << std::setw(12)
+          << (e.diverged() ? "diverged" : "complete");
+    output::Json j = output::Json::Object();
+    j.Set("t_requested", e.t_requested);
+    j.Set("t_estimate", e.t_estimate);
+    j.Set("status", std::string(sim::ToString(e.status)));
+    if (!e.reason.empty()) j.Set("reason", e.reason);
+    j.Set("t_end", e.t_end);
+    j.Set("physics", e.physics == estimation::ReplayPhysics::kCoreVehicleModel ? "core_vehicle_model" : "equation_1");
+    output::Json mae = output::Json::Object(), mae_rep = output::Json::Object();
+    for (std::size_t k = 0; k < metrics::StateMae::kStates.size(); ++k) {
+      const double v = e.mae.mae[k];
+      std::ostringstream cell;
+      if (std::isnan(v)) {
+        cell << "n/a";
+      } else {
+        cell << std::setprecision(4) << v;
+      }
+      table << std::setw(11) << cell.str();
+      mae.Set(std::string(metrics::StateMae::kStates[k]), v);
+      mae_rep.Set(std::string(metrics::StateMae::kStates[k]), e.mae_replayed.mae[k]);
+    }
+    table << "\n";
+    if (e.diverged()) table << "    diverged at t = " << e.t_end << " s: " << e.reason << "\n";
+    j.Set("mae", mae);
+    j.Set("mae_until_divergence", mae_rep);
+    output::Json theta = output::Json::Object();
+    const auto& names = model::ThetaNames(opt.model);
+    for (int k = 0; k < e.theta.size(); ++k) theta.Set(names[static_cast<std::size_t>(k)], e.theta[k]);
+    j.Set("theta", theta);
+    entries.Push(j);
+  }
+  std::cout << table.str();
+  if (!out_dir.empty()) {
+    output::StagedDirectory stage(out_dir, "identify.json");
+    output::Json doc = output::Json::Object();
+    doc.Set("estimates", estimates_csv);
+    doc.Set("recorded", recorded_csv);
+    doc.Set("model", opt.model == model::Se3ParamModel::kCoupled241 ? "coupled241" : "uncoupled16");
+    doc.Set("entries", entries);
+    output::WriteTextFile(stage.dir() / "identify.json", doc.Dump(2) + "\n");
+    output::WriteTextFile(stage.dir() / "identify.txt", table.str());
+    for (std::size_t i = 0; i < r.entries.size(); ++i) {
+      if (r.entries[i].replay.rows() > 0) {
+        std::ostringstream name;
+        name << "replay_t" << r.entries[i].t_estimate << ".csv";
+        output::WriteLogCsv(r.entries[i].replay, stage.dir() / name.str());
+      }
+    }
+    stage.Commit();
+    std::cout << "results written to " << out_dir << "\n";
+  }
+  return 0;
+}
+
 int Reproduce(const std::string& name, const std::string& out_dir, bool list, bool no_plots, bool quiet,
               bool fail_on_check) {
   if (list) {
@@ -166,6 +251,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "uvtrack 0.1.0");
 
   std::string scenario_file, out_dir, controller_name, list_what, show_what, show_name, study_name;
+  std::string estimates_csv, recorded_csv, id_model = "auto";
+  std::vector<double> id_times;
+  bool linear_hold = false;
   std::vector<std::string> sets;
   bool no_plots = false, quiet = false, list_studies = false, fail_on_check = false;
 
@@ -197,6 +285,18 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--no-plots", no_plots, "do not write figures");
   reproduce->add_flag("--fail-on-check", fail_on_check, "exit with code 4 when a check fails");
   reproduce->add_flag("-q,--quiet", quiet, "no progress on stderr");
+  CLI::App* identify = app.add_subcommand(
+      "identify", "cross-validate identified models: replay the estimates an adaptive run logged against a recorded run");
+  identify->add_option("--estimates", estimates_csv, "log.csv of the adaptive run (columns tel.theta.*)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  identify->add_option("--recorded", recorded_csv, "log.csv of the run to predict (its force and initial state drive the replay)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  identify->add_option("--times", id_times, "times of the estimates to use, s (e.g. 250,1000,5000)")->required()->delimiter(',');
+  identify->add_option("--model", id_model, "parameter model of the estimates")->check(CLI::IsMember({"auto", "16", "241"}));
+  identify->add_flag("--linear-hold", linear_hold, "interpolate the recorded force linearly (for logs slower than the controller)");
+  identify->add_option("--out", out_dir, "write identify.json, identify.txt and the replays here (replaced when complete)");
 
   try {
     app.parse(argc, argv);
@@ -225,6 +325,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*show) return ShowVehicle(show_name);
+    if (*identify) {
+      return Identify(estimates_csv, recorded_csv, id_times, id_model, linear_hold, out_dir);
+    }
     if (*reproduce) return Reproduce(study_name, out_dir, list_studies, no_plots, quiet, fail_on_check);
 
     const scenario::Scenario s = scenario::Scenario::Load(scenario_file, sets);
