@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "uvtrack/actuation/actuation.hpp"
@@ -140,6 +141,9 @@ int Identify(const std::string& estimates_csv, const std::string& recorded_csv, 
     std::cerr << "error: --times needs at least one time, e.g. --times 250,1000,5000\n";
     return kExitBadInput;
   }
+  // The output folder is checked before any work (a folder uvtrack will not replace is reported
+  // before results are printed) and created only once the results exist (bad logs write nothing).
+  if (!out_dir.empty()) output::StagedDirectory::CheckDestination(out_dir, "identify.json");
   const sim::Log adaptive = output::ReadLogCsv(estimates_csv);
   const sim::Log recorded = output::ReadLogCsv(recorded_csv);
   estimation::CrossValidationOptions opt;
@@ -192,22 +196,23 @@ int Identify(const std::string& estimates_csv, const std::string& recorded_csv, 
   }
   std::cout << table.str();
   if (!out_dir.empty()) {
-    output::StagedDirectory stage(out_dir, "identify.json");
+    auto stage = std::make_unique<output::StagedDirectory>(out_dir, "identify.json");
     output::Json doc = output::Json::Object();
     doc.Set("estimates", estimates_csv);
     doc.Set("recorded", recorded_csv);
     doc.Set("model", opt.model == model::Se3ParamModel::kCoupled241 ? "coupled241" : "uncoupled16");
     doc.Set("entries", entries);
-    output::WriteTextFile(stage.dir() / "identify.json", doc.Dump(2) + "\n");
-    output::WriteTextFile(stage.dir() / "identify.txt", table.str());
+    output::WriteTextFile(stage->dir() / "identify.json", doc.Dump(2) + "\n");
+    output::WriteTextFile(stage->dir() / "identify.txt", table.str());
     for (std::size_t i = 0; i < r.entries.size(); ++i) {
       if (r.entries[i].replay.rows() > 0) {
+        // Index first: two requested times may select the same logged row.
         std::ostringstream name;
-        name << "replay_t" << r.entries[i].t_estimate << ".csv";
-        output::WriteLogCsv(r.entries[i].replay, stage.dir() / name.str());
+        name << "replay_" << i << "_t" << std::fixed << std::setprecision(3) << r.entries[i].t_estimate << ".csv";
+        output::WriteLogCsv(r.entries[i].replay, stage->dir() / name.str());
       }
     }
-    stage.Commit();
+    stage->Commit();
     std::cout << "results written to " << out_dir << "\n";
   }
   return 0;

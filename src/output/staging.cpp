@@ -11,27 +11,41 @@ namespace uvtrack::output {
 
 namespace fs = std::filesystem;
 
-StagedDirectory::StagedDirectory(const fs::path& out, std::string marker) {
-  // Normalise ("out/run1/." -> "out/run1") so the staging folder is a sibling, never a child.
-  out_ = fs::absolute(out).lexically_normal();
-  while (!out_.empty() && (out_.filename().empty() || out_.filename() == ".")) out_ = out_.parent_path();
+namespace {
+
+// Normalise ("out/run1/." -> "out/run1") so the staging folder is a sibling, never a child.
+fs::path Normalised(const fs::path& out) {
+  fs::path p = fs::absolute(out).lexically_normal();
+  while (!p.empty() && (p.filename().empty() || p.filename() == ".")) p = p.parent_path();
+  return p;
+}
+
+}  // namespace
+
+void StagedDirectory::CheckDestination(const fs::path& out, const std::string& marker) {
+  const fs::path dest = Normalised(out);
   const fs::path cwd = fs::current_path().lexically_normal();
-  const auto rel = cwd.lexically_relative(out_);
-  if (out_ == out_.root_path() || (!rel.empty() && *rel.begin() != "..")) {
+  const auto rel = cwd.lexically_relative(dest);
+  if (dest == dest.root_path() || (!rel.empty() && *rel.begin() != "..")) {
     throw Error("--out " + out.string() + " is the working directory or one of its parents; "
                 "choose a folder below it (uvtrack replaces the --out folder)");
   }
+  if (fs::exists(dest) && !fs::is_directory(dest)) {
+    throw Error("output path " + dest.string() + " exists and is not a folder; choose another --out");
+  }
+  if (fs::is_directory(dest) && !fs::is_empty(dest) && !fs::exists(dest / marker)) {
+    throw Error("output folder " + dest.string() + " exists, is not empty and is not a uvtrack result folder (no " +
+                marker + "); choose another --out (uvtrack only replaces folders it wrote)");
+  }
+}
+
+StagedDirectory::StagedDirectory(const fs::path& out, std::string marker) {
+  CheckDestination(out, marker);
+  out_ = Normalised(out);
   const fs::path parent = out_.parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw Error("cannot create output folder " + parent.string() + ": " + ec.message());
-  if (fs::exists(out_) && !fs::is_directory(out_)) {
-    throw Error("output path " + out_.string() + " exists and is not a folder; choose another --out");
-  }
-  if (fs::is_directory(out_) && !fs::is_empty(out_) && !fs::exists(out_ / marker)) {
-    throw Error("output folder " + out_.string() + " exists, is not empty and is not a uvtrack result folder (no " +
-                marker + "); choose another --out (uvtrack only replaces folders it wrote)");
-  }
   std::string staging_name = ".";
   staging_name += out_.filename().string();
   staging_name += ".partial-";

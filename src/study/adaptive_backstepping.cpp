@@ -8,6 +8,7 @@
 // functions keep the inputs bounded. These become three checks with criteria fixed below.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "study/study_internal.hpp"
@@ -88,12 +89,13 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
   std::string worst_name;
   for (const auto& e : kErrors) {
     en.push_back(Analyse(rs.log, e));
-    const double ratio = en.back().peak > 0.0 ? std::abs(en.back().final_value) / en.back().peak : 0.0;
-    if (ratio > worst_ratio || worst_name.empty()) {
+    const double pk = en.back().peak, fin = en.back().final_value;
+    const double ratio = !(std::isfinite(pk) && std::isfinite(fin)) ? std::nan("") : pk > 0.0 ? std::abs(fin) / pk : 0.0;
+    if (std::isnan(ratio) || ratio > worst_ratio || worst_name.empty()) {
       worst_ratio = ratio;
       worst_name = e;
     }
-    converged = converged && ratio <= kFinalFraction;
+    converged = converged && ratio <= kFinalFraction;  // false for NaN
   }
   {
     Check ch;
@@ -116,7 +118,10 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
          << " rad. With the plant reduced to the design model (no higher-order sway/heave damping, case "
             "helix_design_model_plant) the final errors are y_e "
          << Num(em[1].final_value, 3) << " m, psi_e " << Num(em[4].final_value, 3)
-         << " rad: the residual is the unmodelled damping, not the control law.";
+         << " rad.";
+    if (std::abs(em[4].final_value) < 0.01 * std::abs(en[4].final_value)) {
+      note << " The residual is the unmodelled damping, not the control law.";
+    }
     ch.note = note.str();
     out.checks.push_back(ch);
   }
@@ -134,7 +139,10 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
     const auto& v = rs.log.column(col);
     const double lo = bp.theta_min[static_cast<std::size_t>(i)], hi = bp.theta_max[static_cast<std::size_t>(i)];
     const double scale = std::max(std::abs(lo), std::abs(hi));
-    for (double x : v) worst_violation = std::max(worst_violation, std::max(lo - x, x - hi) / scale);
+    for (double x : v) {
+      const double viol = std::isfinite(x) ? std::max(lo - x, x - hi) / scale : std::numeric_limits<double>::infinity();
+      worst_violation = std::max(worst_violation, viol);
+    }
     if (v.back() <= lo || v.back() >= hi) ++on_box_at_end;
     output::Json e = output::Json::Object();
     e.Set("initial", v.front());
@@ -149,14 +157,17 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
     Check ch;
     ch.name = "estimates_bounded";
     ch.description =
-        "Largest excursion of any of the 19 estimates outside its projection box [0.1, 3] x nominal, relative to the "
-        "box size, over the whole run (box recomputed from the nominal model, not read from the controller).";
+        "Largest excursion of any of the 19 logged estimates outside its projection box [0.1, 3] x nominal, relative "
+        "to the larger bound's magnitude, over the whole run (a non-finite estimate counts as infinite). The box is "
+        "rebuilt here from the nominal model with the same function the controller uses, so the check verifies our "
+        "implementation of the projected law (15) on the paper's case; that projection bounds the estimates is the "
+        "paper's design, not a result it could miss.";
     ch.paper_value = 0.0;
     ch.paper_text = "projection keeps the estimates bounded and avoids parameter drift";
     ch.ours = worst_violation;
     ch.unit = "(fraction)";
     ch.tolerance = "ours == 0 (projection is exact)";
-    ch.pass = worst_violation == 0.0;
+    ch.pass = ok_s && worst_violation == 0.0;
     double max_hits = 0.0;
     for (double h : rs.log.column("tel.box_hits")) max_hits = std::max(max_hits, h);
     ch.note = "At most " + Num(max_hits) + " estimates on the box at once; " + std::to_string(on_box_at_end) +

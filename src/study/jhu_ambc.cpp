@@ -467,8 +467,11 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
     c.tolerance = "|ours - 0.70| <= 0.15";
     c.pass = std::abs(c.ours - kPaperPositionRatio) <= kRatioTolerance;
     c.note = "AMBC " + Num(mne_ambc.position_mne) + ", PDC " + Num(mne_pdc.position_mne) +
-             " (m and rad mixed, as the paper). In simulation the plant is exactly of the model's form, so a "
-             "converged model cancels nearly all the dynamics the PDC must fight with feedback alone.";
+             " (m and rad mixed, as the paper)." +
+             (pos_ratio < kPaperPositionRatio - kRatioTolerance
+                  ? std::string(" In simulation the plant is exactly of the model's form, so a converged model cancels "
+                                "nearly all the dynamics the PDC must fight with feedback alone.")
+                  : std::string());
     out.checks.push_back(c);
   }
   {
@@ -518,6 +521,14 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
     }
     c.note = n.str();
     out.checks.push_back(c);
+  }
+  // Every check reads runs of the paper's experiments, none of which may stop early: a diverged
+  // run invalidates the comparison (a short log would look "bounded").
+  if (out.diverged_runs > 0) {
+    for (auto& c : out.checks) {
+      c.pass = false;
+      c.note += " INVALID: " + std::to_string(out.diverged_runs) + " run(s) of the study diverged (runs/*/metrics.json).";
+    }
   }
 
   // ---- details ----

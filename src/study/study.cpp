@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "study/study_internal.hpp"
 #include "uvtrack/common/error.hpp"
@@ -128,7 +129,14 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   ctx.options = &options;
   ctx.study = name;
   const auto t0 = std::chrono::steady_clock::now();
-  internal::StudyContent content = entry->run(ctx);
+  internal::StudyContent content;
+  try {
+    content = entry->run(ctx);
+  } catch (const Error& e) {
+    // The shipped cases are validated inputs: an error while running or analysing them (e.g. a run
+    // that ended before a window the analysis needs) is a failure of the study, not bad user input.
+    throw std::runtime_error("study " + name + " could not be completed: " + e.what());
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   StudyOutcome out;

@@ -136,6 +136,7 @@ double LargestRebound(const sim::Log& log, const std::string& column) {
   double running_min = std::abs(e[0]);
   double worst = 0.0;
   for (double v : e) {
+    if (!std::isfinite(v)) return std::nan("");  // a NaN sample makes the measure undefined
     const double a = std::abs(v);
     running_min = std::min(running_min, a);
     worst = std::max(worst, a - running_min);

@@ -199,9 +199,11 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
       "a sweep over 10 perturbation seeds. Our reading of the garbled equations and our one deliberate deviation "
       "(the sway/heave loop inverts the kinematic coupling; see below) are in docs/controllers/seed3_ntsmc.md.";
 
-  const double spiral_steady = 50.0, cosine_steady = 100.0;  // the scenario files' metric windows
   const scenario::Scenario spiral = LoadStudyScenario(kStudy, "spiral.yaml");
   const scenario::Scenario cosine = LoadStudyScenario(kStudy, "cosine.yaml");
+  // Steady windows = the scenario files' metric windows (metrics.t_from: 50 s and 100 s).
+  const double spiral_steady = spiral.metric_window().t_from.value_or(0.0);
+  const double cosine_steady = cosine.metric_window().t_from.value_or(0.0);
   const scenario::Scenario literal = LoadStudyScenario(kStudy, "spiral_literal.yaml");
   const CaseRuns sp = RunCase(ctx, "spiral", spiral);
   const CaseRuns co = RunCase(ctx, "cosine", cosine);
@@ -238,10 +240,15 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
                          0.5;
     c.note = "5 % / 1 % band times: " + Num(sp_t.t_conv5) + " s / " + Num(sp_t.t_conv1) +
              " s. The outer loop (eq. 10) closes each axis at most at alpha = 0.5 m/s, so the largest initial "
-             "component error gives a lower bound of " + Num(bound, 3) +
-             " s; ours is close to it, i.e. our inner loop tracks the virtual velocities almost immediately. The "
-             "paper's slower 35 s points to a slower velocity loop in its simulation, which its text does not let "
-             "us reproduce.";
+             "component error gives a lower bound of " + Num(bound, 3) + " s.";
+    if (sp_t.t_conv <= 1.25 * bound) {
+      c.note += " Ours is within 25 % of that bound, i.e. our inner loop tracks the virtual velocities almost at "
+                "once.";
+      if (sp_t.t_conv < kPaperSpiralConvergence - kConvergenceTolerance) {
+        c.note += " The paper's slower 35 s points to a slower velocity loop in its simulation, which its text "
+                  "does not let us reproduce.";
+      }
+    }
     out.checks.push_back(c);
   }
   {
@@ -253,13 +260,13 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
     c.ours = sp_t.rebound;
     c.unit = "(fraction)";
     c.tolerance = "ours <= 0.05";
-    c.pass = c.ours <= kMaxRebound;
+    c.pass = sp_t.reached_end && c.ours <= kMaxRebound;
     out.checks.push_back(c);
   }
   {
     Check c;
     c.name = "spiral_steady_error";
-    c.description = "Spiral: RMS of |e_p| over t >= 50 s (tanh).";
+    c.description = "Spiral: RMS of |e_p| over t >= " + Num(spiral_steady) + " s (tanh).";
     c.paper_text = "errors at zero after convergence (Fig. 6a; no number given)";
     c.ours = sp_t.steady_rms;
     c.unit = "m";
@@ -284,7 +291,7 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
   {
     Check c;
     c.name = "cosine_steady_error";
-    c.description = "Cosine: RMS of |e_p| over t >= 100 s (tanh).";
+    c.description = "Cosine: RMS of |e_p| over t >= " + Num(cosine_steady) + " s (tanh).";
     c.paper_text = "accurate tracking after convergence (Fig. 8-10; no number given)";
     c.ours = co_t.steady_rms;
     c.unit = "m";
@@ -314,9 +321,12 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
     c.note = "max |v| = " + Num(sp_t.v_max, 3) +
              " m/s (transient included). With the paper's listed parameters the steady turn balance of eq. (2)'s "
              "sway equation, v = -m1 u r / (Y_v + Y_|v|v |v|) with m1 = " + Num(m1) + " kg, mean u = " +
-             Num(u_mean, 3) + " m/s, mean r = " + Num(r_mean, 3) + " rad/s, gives v = " + Num(v_balance, 3) +
-             " m/s: our value is what the listed model implies, so the paper's 0.1 m/s does not follow from its "
-             "own parameters (or was read in the transient).";
+             Num(u_mean, 3) + " m/s, mean r = " + Num(r_mean, 3) + " rad/s, gives v = " + Num(v_balance, 3) + " m/s.";
+    if (std::abs(v_balance - sp_t.v_mean) <= 0.2 * std::abs(v_balance) &&
+        std::abs(v_balance - kPaperSway) > kSwayTolerance) {
+      c.note += " Our value is what the listed model implies, so the paper's 0.1 m/s does not follow from its own "
+                "parameters (or was read in the transient).";
+    }
     out.checks.push_back(c);
   }
   {

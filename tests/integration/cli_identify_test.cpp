@@ -46,7 +46,8 @@ TEST(CliIdentify, ReplaysTheLoggedEstimatesAndWritesTheirMae) {
   EXPECT_NE(json.find("\"model\": \"uncoupled16\""), std::string::npos);
   EXPECT_NE(json.find("\"t_estimate\": 10"), std::string::npos) << json;
   EXPECT_NE(json.find("\"status\": \"reached_end\""), std::string::npos) << json;
-  EXPECT_TRUE(fs::exists(tmp / "id" / "replay_t0.csv"));
+  EXPECT_TRUE(fs::exists(tmp / "id" / "replay_0_t0.000.csv"));
+  EXPECT_TRUE(fs::exists(tmp / "id" / "replay_1_t10.000.csv"));
 }
 
 TEST(CliIdentify, ALogWithoutEstimatesIsBadInputAndWritesNothing) {
@@ -62,6 +63,20 @@ TEST(CliIdentify, ALogWithoutEstimatesIsBadInputAndWritesNothing) {
   EXPECT_EQ(id.exit_code, 2) << id.Describe();
   EXPECT_NE(id.err.find("tel.theta."), std::string::npos) << id.err;
   EXPECT_FALSE(fs::exists(tmp / "a"));
+}
+
+TEST(CliIdentify, AForeignOutFolderIsRefusedBeforeAnyOutput) {
+  testing::TempDir tmp;
+  testing::WriteFile(tmp / "s.yaml", kScenario);
+  const auto run = RunCli({"run", (tmp / "s.yaml").string(), "--out", (tmp / "run").string(), "--no-plots", "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.Describe();
+  testing::WriteFile(tmp / "mine" / "notes.txt", "keep");
+  const std::string log = (tmp / "run" / "log.csv").string();
+  const auto id = RunCli({"identify", "--estimates", log, "--recorded", log, "--times", "1", "--out",
+                          (tmp / "mine").string()});
+  EXPECT_EQ(id.exit_code, 2) << id.Describe();
+  EXPECT_EQ(id.out, "");
+  EXPECT_EQ(testing::ReadFile(tmp / "mine" / "notes.txt"), "keep");
 }
 
 }  // namespace

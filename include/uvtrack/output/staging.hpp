@@ -21,6 +21,10 @@ class StagedDirectory {
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
 
+  /// The destination checks of the constructor, without creating anything: lets a command refuse a
+  /// bad --out before it does any work. Throws uvtrack::Error as the constructor.
+  static void CheckDestination(const std::filesystem::path& out, const std::string& marker);
+
   /// The folder to write into.
   const std::filesystem::path& dir() const { return dir_; }
   /// The final destination (absolute, normalised).
