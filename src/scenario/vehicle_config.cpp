@@ -113,7 +113,9 @@ std::vector<std::string> NumericKeyPaths(const VehicleConfig& c) {
       const auto& th = std::get<ThrustersConfig>(*c.actuation);
       k.push_back("actuation.thrusters");
       if (!th.weights.empty()) k.push_back("actuation.weights");
-      if (th.dynamics == "first_order") k.push_back("actuation.time_constant");
+      if (th.dynamics == "first_order" || th.dynamics == "propeller_speed") k.push_back("actuation.time_constant");
+      if (th.dynamics == "propeller_speed") k.push_back("actuation.thrust_coefficient");
+      if (th.reversal_threshold > 0.0) k.push_back("actuation.reversal_threshold");
       if (th.deadband > 0.0) k.push_back("actuation.deadband");
     }
   }
