@@ -39,7 +39,9 @@ sim::ProgressFn MakeProgress(std::ostream* os, const std::string& label) {
 
 void WriteText(const fs::path& p, const std::string& text) { output::WriteTextFile(p, text); }
 
-output::Json MetricsJson(const RunSummary& r) {
+}  // namespace
+
+output::Json RunSummaryJson(const RunSummary& r) {
   output::Json m = output::Json::Object();
   for (const auto& x : r.metrics) {
     output::Json e = output::Json::Object();
@@ -59,6 +61,8 @@ output::Json MetricsJson(const RunSummary& r) {
   j.Set("metrics", m);
   return j;
 }
+
+namespace {
 
 void MaybePlot(const std::vector<output::PlotSeries>& series, const fs::path& dir, const std::string& title,
                const RunOutputOptions& opt) {
@@ -98,9 +102,7 @@ metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log) {
   return metrics::ComputeStandardMetrics(log, mo);
 }
 
-namespace {
-
-RunSummary Summarise(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall) {
+RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall) {
   RunSummary sum;
   sum.controller = setup.controller_name;
   sum.controller_type = setup.controller_type;
@@ -120,12 +122,14 @@ RunSummary Summarise(const Scenario& s, const RunSetup& setup, const sim::RunRes
   return sum;
 }
 
+namespace {
+
 RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt, sim::RunResult* result) {
   const RunSetup setup = s.Build(i);
   const auto t0 = Clock::now();
   *result = SimulateSetup(setup, opt.progress);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  return Summarise(s, setup, *result, wall);
+  return Summarize(s, setup, *result, wall);
 }
 
 }  // namespace
@@ -135,7 +139,7 @@ RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir
   sim::RunResult result;
   RunSummary sum = RunOne(s, i, opt, &result);
   output::WriteLogCsv(result.log, stage.dir() / "log.csv");
-  WriteText(stage.dir() / "metrics.json", MetricsJson(sum).Dump(2) + "\n");
+  WriteText(stage.dir() / "metrics.json", RunSummaryJson(sum).Dump(2) + "\n");
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
   MaybePlot({{sum.controller, &result.log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
   stage.Commit();
@@ -151,12 +155,12 @@ std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_d
     const fs::path d = stage.dir() / sums.back().controller;
     fs::create_directories(d);
     output::WriteLogCsv(results[i].log, d / "log.csv");
-    WriteText(d / "metrics.json", MetricsJson(sums.back()).Dump(2) + "\n");
+    WriteText(d / "metrics.json", RunSummaryJson(sums.back()).Dump(2) + "\n");
   }
   output::Json all = output::Json::Object();
   all.Set("scenario", s.name());
   output::Json runs = output::Json::Array();
-  for (const auto& r : sums) runs.Push(MetricsJson(r));
+  for (const auto& r : sums) runs.Push(RunSummaryJson(r));
   all.Set("runs", runs);
   WriteText(stage.dir() / "metrics.json", all.Dump(2) + "\n");
   WriteText(stage.dir() / "metrics.md", "# " + s.name() + "\n\n" + MetricsTable(sums, true));

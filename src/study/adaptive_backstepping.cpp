@@ -67,8 +67,7 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
 
   const scenario::Scenario s = LoadStudyScenario(kStudy, "helix.yaml");
   const CaseRuns c = RunCase(ctx, "helix", s);
-  out.runs = c.results.size();
-  for (const auto& r : c.results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  CountRuns(c, &out);
   const sim::RunResult& rs = c.results[c.index(kSat)];
   const sim::RunResult& rl = c.results[c.index(kLin)];
   const bool ok_s = rs.status == sim::RunStatus::kReachedEnd, ok_l = rl.status == sim::RunStatus::kReachedEnd;
@@ -77,8 +76,7 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
   const scenario::Scenario sm = LoadStudyScenario(
       kStudy, "helix.yaml", {"vehicle_overrides.damping.quadratic=[0,0,0,0,0,0]", "vehicle_overrides.damping.terms=[]"});
   const CaseRuns cm = RunCase(ctx, "helix_design_model_plant", sm);
-  out.runs += cm.results.size();
-  for (const auto& r : cm.results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  CountRuns(cm, &out);
   const sim::RunResult& rm = cm.results[cm.index(kSat)];
 
   // ---- tracking errors ----

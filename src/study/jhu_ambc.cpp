@@ -119,32 +119,6 @@ sim::Log Slice(const sim::Log& log, const std::vector<std::string>& cols, double
   return sim::Log::FromColumns(names, data);
 }
 
-/// Telemetry figures of several labelled logs into figures/<folder>/ (no-op without plots or
-/// gnuplot); PNG paths relative to the study folder.
-std::vector<std::string> Figures(const StudyContext& ctx, const std::string& folder,
-                                 const std::vector<output::PlotSeries>& series,
-                                 const std::vector<output::TelemetryPlot>& plots, const std::string& title) {
-  std::vector<std::string> pngs;
-  if (!ctx.options->plots) return pngs;
-  if (!output::GnuplotAvailable()) {
-    if (ctx.options->warnings) *ctx.options->warnings << "warning: gnuplot not found on PATH; figures skipped (run `make deps`)\n";
-    return pngs;
-  }
-  output::PlotOptions po;
-  po.title = title;
-  const fs::path dir = ctx.dir / "figures" / folder;
-  for (const auto& p : plots) {
-    try {
-      for (const auto& f : output::WriteTelemetryPlot(series, dir, p, po)) {
-        if (f.extension() == ".png") pngs.push_back(f.lexically_relative(ctx.dir).generic_string());
-      }
-    } catch (const Error& e) {
-      if (ctx.options->warnings) *ctx.options->warnings << "warning: figure " << folder << "/" << p.name << ": " << e.what() << "\n";
-    }
-  }
-  return pngs;
-}
-
 /// A telemetry plot of estimates with the true values as reference lines.
 output::TelemetryPlot EstimatePlot(const std::string& name, const std::string& title, const std::vector<std::string>& params,
                                    const model::Theta16& truth) {
@@ -207,10 +181,6 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
   const auto progress = [&](const std::string& s) {
     if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << s << "\n" << std::flush;
   };
-  const auto count = [&](const CaseRuns& c) {
-    out.runs += c.results.size();
-    for (const auto& r : c.results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
-  };
 
   // ---- Sec. III-C: AMBC with and without reversals ----
   const scenario::Scenario s_real = LoadStudyScenario(kStudy, "reftraj1_real.yaml");
@@ -230,7 +200,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
   const CaseRuns p0 = RunCase(ctx, "pitch_zero_real", s_p0);
   const CaseRuns p5 = RunCase(ctx, "pitch_five_real", s_p5);
   const CaseRuns sticky = RunCase(ctx, "reftraj1_sticky_exploration", s_sticky);
-  for (const CaseRuns* c : {&real, &ideal, &p0, &p5, &sticky}) count(*c);
+  for (const CaseRuns* c : {&real, &ideal, &p0, &p5, &sticky}) CountRuns(*c, &out);
   const sim::Log& lr = real.log("ambc");
   const sim::Log& li = ideal.log("ambc");
   const sim::Log& lp0 = p0.log("ambc");
@@ -246,8 +216,8 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
       {"name=jhu_step1_from_zero", "description=step1_gravity started from g = b = 0",
        "controllers[0].initial.g=0", "controllers[0].initial.b=[0, 0, 0]"});
   const CaseRuns step1z = RunCase(ctx, "step1_from_zero", s_step1z);
-  count(step1);
-  count(step1z);
+  CountRuns(step1, &out);
+  CountRuns(step1z, &out);
   const sim::Log& l1z = step1z.log("ambc_step1");
   const sim::Log& l1 = step1.log("ambc_step1");
   const double t1_end = l1.column("t").back();
@@ -278,7 +248,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
                                                "controllers[0].initial.b=" + b_list(gb_hat)};
   const scenario::Scenario s_step2 = LoadStudyScenario(kStudy, "step2_dynamic.yaml", step2_sets);
   const CaseRuns step2 = RunCase(ctx, "step2_dynamic", s_step2);
-  count(step2);
+  CountRuns(step2, &out);
   const sim::Log& l2 = step2.log("ambc_step2");
   const bool step2_ok = step2.results[0].status == sim::RunStatus::kReachedEnd;
   model::Theta16 final2 = model::Theta16::Zero();
@@ -313,7 +283,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
   }
   const scenario::Scenario s_conv = LoadStudyScenario(kStudy, "converged_vs_pdc.yaml", conv_sets);
   const CaseRuns conv = RunCase(ctx, "converged_vs_pdc", s_conv);
-  count(conv);
+  CountRuns(conv, &out);
   const auto mne_ambc = metrics::Se3TrackingMneOf(conv.log("ambc_converged"));
   const auto mne_pdc = metrics::Se3TrackingMneOf(conv.log("pdc"), metrics::TimeWindow::After(kPdcFrom));
   const double pos_ratio = mne_ambc.position_mne / mne_pdc.position_mne;
@@ -324,7 +294,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
   progress("cross-validation (RefTraj2 recording, open-loop replays)");
   const scenario::Scenario s_r2 = LoadStudyScenario(kStudy, "reftraj2_pd.yaml");
   const CaseRuns r2 = RunCase(ctx, "reftraj2_pd", s_r2);
-  count(r2);
+  CountRuns(r2, &out);
   estimation::CrossValidationOptions cvo;
   const estimation::CrossValidationResult cv = estimation::CrossValidate(l2, kCvTimes, r2.log("pd"), cvo);
   const estimation::CrossValidationResult cv_final =
@@ -670,7 +640,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
   {
     const auto est = EstimatePlot("inertia_estimates", "m4_hat, m5_hat, b3_hat (Fig. 2); lines: truth", {"m4", "m5", "b3"}, truth);
     md << "### RefTraj1, 2 h (Fig. 2)\n\n"
-       << FigureLines(Figures(ctx, "reftraj1", {{"real", &lr}, {"ideal", &li}, {"sticky (ours)", &ls}}, {est},
+       << FigureLines(SeriesFigures(ctx, "reftraj1", {{"real", &lr}, {"ideal", &li}, {"sticky (ours)", &ls}}, {}, {est},
                               "seed 000 RefTraj1 AMBC"));
   }
   {
@@ -701,16 +671,16 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
     mass.y_label = "m5_hat [kg m^2]";
     const std::vector<output::TelemetryPlot> fig3 = {thrust, pitch, rate, mass};
     md << "### Pitch only (Fig. 3): about 0 deg with reversals (40 s) and 5 +- 3 deg (8 s)\n\n"
-       << FigureLines(Figures(ctx, "pitch_zero_real", {{"pitch 0 deg", &z0}}, fig3, "seed 000 pitch 0 +- 8.6 deg"))
-       << FigureLines(Figures(ctx, "pitch_five_real", {{"pitch 5 deg", &z5}}, fig3, "seed 000 pitch 5 +- 3 deg"));
+       << FigureLines(SeriesFigures(ctx, "pitch_zero_real", {{"pitch 0 deg", &z0}}, {}, fig3, "seed 000 pitch 0 +- 8.6 deg"))
+       << FigureLines(SeriesFigures(ctx, "pitch_five_real", {{"pitch 5 deg", &z5}}, {}, fig3, "seed 000 pitch 5 +- 3 deg"));
   }
   {
     const auto pm = EstimatePlot("step2_masses", "step 2 mass estimates (Table V); lines: truth", {"m1", "m2", "m3", "m4", "m5", "m6"}, truth);
     const auto pd = EstimatePlot("step2_drags", "step 2 drag estimates (Table V); lines: truth", {"d1", "d2", "d3", "d4", "d5", "d6"}, truth);
     const auto pg = EstimatePlot("step1_gravity", "step 1 g, b estimates; lines: truth", {"g", "b1", "b2", "b3"}, truth);
     md << "### Two-step AMBC\n\n"
-       << FigureLines(Figures(ctx, "step1_gravity", {{"step 1", &l1}, {"step 1 from zero", &l1z}}, {pg}, "seed 000 two-step, step 1"))
-       << FigureLines(Figures(ctx, "step2_dynamic", {{"step 2", &l2}}, {pm, pd}, "seed 000 two-step, step 2"));
+       << FigureLines(SeriesFigures(ctx, "step1_gravity", {{"step 1", &l1}, {"step 1 from zero", &l1z}}, {}, {pg}, "seed 000 two-step, step 1"))
+       << FigureLines(SeriesFigures(ctx, "step2_dynamic", {{"step 2", &l2}}, {}, {pm, pd}, "seed 000 two-step, step 2"));
     // Fig. 4 as a line plot of the window MNEs against the window's centre, PDC as reference line.
     std::vector<double> tc, pos, vel;
     for (const auto& w : windows) {
@@ -726,7 +696,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx) {
       f4.columns = {"position_mne", "velocity_mne"};
       f4.panels = true;
       f4.reference_lines = {{"PDC", mne_pdc.position_mne, "position_mne"}, {"PDC", mne_pdc.velocity_mne, "velocity_mne"}};
-      md << FigureLines(Figures(ctx, "mne_windows", {{"two-step AMBC", &wl}}, {f4}, "seed 000"));
+      md << FigureLines(SeriesFigures(ctx, "mne_windows", {{"two-step AMBC", &wl}}, {}, {f4}, "seed 000"));
     }
   }
   out.body_md = md.str();

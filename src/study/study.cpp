@@ -108,6 +108,13 @@ std::size_t StudyOutcome::passed() const {
   return n;
 }
 
+const Check* StudyOutcome::Find(const std::string& name) const {
+  for (const auto& c : checks) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
 std::vector<StudyInfo> ListStudies() {
   std::vector<StudyInfo> v;
   for (const auto& e : Registry()) v.push_back(e.info);

@@ -32,28 +32,11 @@ std::size_t CaseRuns::index(const std::string& controller) const {
   throw Error("internal: case " + name + " has no controller " + controller);
 }
 
-namespace {
 
-output::Json SummaryJson(const scenario::RunSummary& r) {
-  output::Json m = output::Json::Object();
-  for (const auto& x : r.metrics) {
-    output::Json e = output::Json::Object();
-    e.Set("value", x.value);
-    e.Set("unit", x.unit);
-    m.Set(x.name, e);
-  }
-  output::Json j = output::Json::Object();
-  j.Set("controller", r.controller);
-  j.Set("type", r.controller_type);
-  j.Set("status", std::string(sim::ToString(r.status)));
-  if (!r.reason.empty()) j.Set("reason", r.reason);
-  j.Set("t_end", r.t_end);
-  j.Set("steps", static_cast<unsigned long long>(r.steps));
-  j.Set("metrics", m);
-  return j;
+void CountRuns(const CaseRuns& c, StudyContent* out) {
+  out->runs += c.results.size();
+  for (const auto& r : c.results) out->diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
 }
-
-}  // namespace
 
 sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i) {
   const scenario::RunSetup setup = s.Build(i);
@@ -73,61 +56,62 @@ CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const sc
                              << std::flush;
     }
     sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
-    scenario::RunSummary sum;
-    sum.controller = setup.controller_name;
-    sum.controller_type = setup.controller_type;
-    sum.status = r.status;
-    sum.reason = r.reason;
-    sum.t_end = r.t_end;
-    sum.steps = r.steps;
-    if (r.log.rows() >= 2) {
-      try {
-        sum.metrics = scenario::ScenarioMetrics(s, r.log);
-      } catch (const Error&) {
-        if (r.status == sim::RunStatus::kReachedEnd) throw;
-      }
-    }
+    scenario::RunSummary sum = scenario::Summarize(s, setup, r, 0.0);
     const fs::path rd = dir / sum.controller;
     fs::create_directories(rd);
     output::WriteLogCsv(r.log, rd / "log.csv");
-    output::WriteTextFile(rd / "metrics.json", SummaryJson(sum).Dump(2) + "\n");
+    output::WriteTextFile(rd / "metrics.json", scenario::RunSummaryJson(sum).Dump(2) + "\n");
     c.summaries.push_back(std::move(sum));
     c.results.push_back(std::move(r));
   }
   return c;
 }
 
-std::vector<std::string> CaseFigures(const StudyContext& ctx, const CaseRuns& c, const std::vector<output::Figure>& figures,
-                                     const std::vector<output::TelemetryPlot>& telemetry, const std::string& title) {
+std::vector<std::string> SeriesFigures(const StudyContext& ctx, const std::string& folder,
+                                       const std::vector<output::PlotSeries>& series,
+                                       const std::vector<output::Figure>& figures,
+                                       const std::vector<output::TelemetryPlot>& telemetry, const std::string& title) {
   std::vector<std::string> pngs;
   if (!ctx.options->plots) return pngs;
   if (!output::GnuplotAvailable()) {
     if (ctx.options->warnings) *ctx.options->warnings << "warning: gnuplot not found on PATH; figures skipped (run `make deps`)\n";
     return pngs;
   }
-  std::vector<output::PlotSeries> series;
-  for (std::size_t i = 0; i < c.summaries.size(); ++i) series.push_back({c.summaries[i].controller, &c.results[i].log});
   output::PlotOptions po;
   po.title = title;
   po.figures = figures;
-  const fs::path dir = ctx.dir / "figures" / c.name;
-  std::vector<fs::path> files;
-  try {
-    if (!figures.empty()) {
-      const auto f = output::WritePlots(series, dir, po);
-      files.insert(files.end(), f.begin(), f.end());
+  const fs::path dir = ctx.dir / "figures" / folder;
+  // The logs and numbers stay valid when gnuplot cannot draw one figure: warn and go on.
+  const auto keep = [&](const std::vector<fs::path>& files) {
+    for (const auto& f : files) {
+      if (f.extension() == ".png") pngs.push_back(f.lexically_relative(ctx.dir).generic_string());
     }
-    for (const auto& t : telemetry) {
-      const auto f = output::WriteTelemetryPlot(series, dir, t, po);
-      files.insert(files.end(), f.begin(), f.end());
+  };
+  const auto warn = [&](const std::string& what, const Error& e) {
+    if (ctx.options->warnings) *ctx.options->warnings << "warning: figure " << folder << "/" << what << ": " << e.what() << "\n";
+  };
+  if (!figures.empty()) {
+    try {
+      keep(output::WritePlots(series, dir, po));
+    } catch (const Error& e) {
+      warn("standard figures", e);
     }
-  } catch (const Error& e) {
-    if (ctx.options->warnings) *ctx.options->warnings << "warning: figures of " << c.name << " incomplete: " << e.what() << "\n";
   }
-  for (const auto& f : files) {
-    if (f.extension() == ".png") pngs.push_back(f.lexically_relative(ctx.dir).generic_string());
+  for (const auto& t : telemetry) {
+    try {
+      keep(output::WriteTelemetryPlot(series, dir, t, po));
+    } catch (const Error& e) {
+      warn(t.name, e);
+    }
   }
   return pngs;
+}
+
+std::vector<std::string> CaseFigures(const StudyContext& ctx, const CaseRuns& c, const std::vector<output::Figure>& figures,
+                                     const std::vector<output::TelemetryPlot>& telemetry, const std::string& title) {
+  std::vector<output::PlotSeries> series;
+  for (std::size_t i = 0; i < c.summaries.size(); ++i) series.push_back({c.summaries[i].controller, &c.results[i].log});
+  return SeriesFigures(ctx, c.name, series, figures, telemetry, title);
 }
 
 double LargestRebound(const sim::Log& log, const std::string& column) {

@@ -44,12 +44,23 @@ struct CaseRuns {
   const sim::Log& log(const std::string& controller) const { return results[index(controller)].log; }
 };
 
+/// Adds a case's runs (and how many diverged) to the study's totals.
+void CountRuns(const CaseRuns& c, StudyContent* out);
+
 /// Simulates every controller of `s`; writes runs/<case>/resolved_scenario.yaml and
 /// runs/<case>/<controller>/{log.csv, metrics.json}.
 CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const scenario::Scenario& s);
 
 /// Simulates controller i without writing anything (sweeps).
 sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i);
+
+/// Figures of any labelled logs into figures/<folder>/: the standard figures selected and the
+/// telemetry plots (no-op without plots or gnuplot; a figure gnuplot cannot draw is a warning).
+/// Returns the PNG paths relative to the study folder.
+std::vector<std::string> SeriesFigures(const StudyContext& ctx, const std::string& folder,
+                                       const std::vector<output::PlotSeries>& series,
+                                       const std::vector<output::Figure>& figures,
+                                       const std::vector<output::TelemetryPlot>& telemetry, const std::string& title);
 
 /// Standard figures of a case into figures/<case>/ (no-op without plots or gnuplot). Returns the
 /// PNG paths relative to the study folder (for report.md).

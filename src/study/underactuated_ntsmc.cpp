@@ -110,12 +110,6 @@ constexpr const char* kNumbersHeader =
     "| run | e_p(0) m | t 5 % s | t 2 % s | t 1 % s | rebound % | steady RMS mm | steady max mm | mean v m/s | "
     "mean w m/s | max abs v / w m/s | TV(tau) N/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  if (v.empty()) return std::nan("");
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 struct Sweep {
   std::vector<double> t_conv, steady_rms;
   int diverged = 0;
@@ -142,7 +136,7 @@ Sweep SeedSweep(const std::string& file, double steady_from, std::size_t* runs, 
 std::string SweepRow(const std::string& label, const Sweep& s) {
   auto mm = [](const std::vector<double>& v, double scale) {
     if (v.empty()) return std::string("n/a");
-    return Num(scale * *std::min_element(v.begin(), v.end())) + " / " + Num(scale * Median(v)) + " / " +
+    return Num(scale * *std::min_element(v.begin(), v.end())) + " / " + Num(scale * metrics::Percentile(v, 50.0)) + " / " +
            Num(scale * *std::max_element(v.begin(), v.end()));
   };
   std::ostringstream os;
@@ -208,10 +202,7 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
   const CaseRuns sp = RunCase(ctx, "spiral", spiral);
   const CaseRuns co = RunCase(ctx, "cosine", cosine);
   const CaseRuns li = RunCase(ctx, "spiral_literal", literal);
-  for (const CaseRuns* c : {&sp, &co, &li}) {
-    out.runs += c->results.size();
-    for (const auto& r : c->results) out.diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
-  }
+  for (const CaseRuns* c : {&sp, &co, &li}) CountRuns(*c, &out);
   const CaseNumbers sp_t = Analyse(sp.results[sp.index(kTanh)], spiral_steady);
   const CaseNumbers sp_s = Analyse(sp.results[sp.index(kSign)], spiral_steady);
   const CaseNumbers co_t = Analyse(co.results[co.index(kTanh)], cosine_steady);

@@ -22,18 +22,16 @@ TEST(StudyBackstepping, RunsAndTheDesignPropertiesHold) {
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("adaptive-backstepping", out, opt);
   EXPECT_EQ(o.diverged_runs, 0u);
-  std::map<std::string, const study::Check*> by_name;
-  for (const auto& c : o.checks) by_name[c.name] = &c;
   for (const char* name : {"tracking_errors_converge", "estimates_bounded", "inputs_bounded"}) {
-    ASSERT_TRUE(by_name.count(name)) << name;
-    EXPECT_TRUE(std::isfinite(by_name[name]->ours)) << name;
-    EXPECT_FALSE(by_name[name]->tolerance.empty()) << name;
+    ASSERT_NE(o.Find(name), nullptr) << name;
+    EXPECT_TRUE(std::isfinite(o.Find(name)->ours)) << name;
+    EXPECT_FALSE(o.Find(name)->tolerance.empty()) << name;
   }
-  EXPECT_TRUE(by_name["estimates_bounded"]->pass);
-  EXPECT_EQ(by_name["estimates_bounded"]->ours, 0.0);
-  EXPECT_TRUE(by_name["inputs_bounded"]->pass);
+  EXPECT_TRUE(o.Find("estimates_bounded")->pass);
+  EXPECT_EQ(o.Find("estimates_bounded")->ours, 0.0);
+  EXPECT_TRUE(o.Find("inputs_bounded")->pass);
   // From an initial error of ~96 m the residual is a small fraction of the largest excursion.
-  EXPECT_LT(by_name["tracking_errors_converge"]->ours, 0.5);
+  EXPECT_LT(o.Find("tracking_errors_converge")->ours, 0.5);
 
   const std::string json = testing::ReadFile(out / "report.json");
   EXPECT_NE(json.find("\"study\": \"adaptive-backstepping\""), std::string::npos);

@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const study::Check* FindCheck(const study::StudyOutcome& o, const std::string& name) {
-  for (const auto& c : o.checks) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
 TEST(StudyJhu, RunsAndWritesACompleteReport) {
   testing::TempDir tmp;
   const fs::path out = tmp.path() / "jhu";
@@ -33,7 +26,7 @@ TEST(StudyJhu, RunsAndWritesACompleteReport) {
   for (const char* name : {"ambc_drift_with_reversals", "ambc_stable_without_reversals", "two_step_gravity_error",
                            "two_step_dynamic_error", "position_mne_ratio", "velocity_mne_ratio",
                            "cross_validation_mae_decreasing"}) {
-    const study::Check* c = FindCheck(o, name);
+    const study::Check* c = o.Find(name);
     ASSERT_NE(c, nullptr) << name;
     EXPECT_TRUE(std::isfinite(c->ours)) << name;
     EXPECT_FALSE(c->tolerance.empty()) << name;
@@ -46,7 +39,7 @@ TEST(StudyJhu, RunsAndWritesACompleteReport) {
   EXPECT_GE(o.runs, 10u);
   // On a plant of exactly the model's form, the same PD gains plus a model-based feedforward with
   // identified parameters must track position better than the PD alone (Fig. 4's direction).
-  EXPECT_LT(FindCheck(o, "position_mne_ratio")->ours, 1.0);
+  EXPECT_LT(o.Find("position_mne_ratio")->ours, 1.0);
 
   const YAML::Node j = YAML::LoadFile((out / "report.json").string());
   EXPECT_EQ(j["study"].as<std::string>(), "jhu-ambc");

@@ -17,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const study::Check* FindCheck(const study::StudyOutcome& o, const std::string& name) {
-  for (const auto& c : o.checks) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
 TEST(StudyNtsmc, RunsAndWritesACompleteReport) {
   testing::TempDir tmp;
   const fs::path out = tmp.path() / "ntsmc";
@@ -34,7 +27,7 @@ TEST(StudyNtsmc, RunsAndWritesACompleteReport) {
   // The named checks of issue 4, each with a criterion and a finite value of ours.
   for (const char* name : {"spiral_convergence_time", "spiral_steady_error", "cosine_convergence_time",
                            "cosine_steady_error", "sway_velocity_bounded", "no_chattering"}) {
-    const study::Check* c = FindCheck(o, name);
+    const study::Check* c = o.Find(name);
     ASSERT_NE(c, nullptr) << name;
     EXPECT_TRUE(std::isfinite(c->ours)) << name;
     EXPECT_FALSE(c->tolerance.empty()) << name;
@@ -42,11 +35,11 @@ TEST(StudyNtsmc, RunsAndWritesACompleteReport) {
   }
   // Both cases converge and then track to within 5 cm (a tracking controller's job, whatever the
   // paper's figures say), and tanh removes the chattering of sign() by orders of magnitude.
-  EXPECT_LT(FindCheck(o, "spiral_steady_error")->ours, 0.05);
-  EXPECT_LT(FindCheck(o, "cosine_steady_error")->ours, 0.05);
-  EXPECT_LT(FindCheck(o, "spiral_convergence_time")->ours, 150.0);
-  EXPECT_LT(FindCheck(o, "cosine_convergence_time")->ours, 300.0);
-  EXPECT_TRUE(FindCheck(o, "no_chattering")->pass);
+  EXPECT_LT(o.Find("spiral_steady_error")->ours, 0.05);
+  EXPECT_LT(o.Find("cosine_steady_error")->ours, 0.05);
+  EXPECT_LT(o.Find("spiral_convergence_time")->ours, 150.0);
+  EXPECT_LT(o.Find("cosine_convergence_time")->ours, 300.0);
+  EXPECT_TRUE(o.Find("no_chattering")->pass);
   // Exactly one run diverges: the literal (uncoupled) inversion the report documents.
   EXPECT_EQ(o.diverged_runs, 1u);
 

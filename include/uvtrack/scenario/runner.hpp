@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "uvtrack/metrics/metrics.hpp"
+#include "uvtrack/output/json.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::scenario {
@@ -38,6 +39,13 @@ sim::RunResult Simulate(const Scenario& s, std::size_t i, std::ostream* progress
 
 /// Standard metrics of a run with the scenario's metric window.
 metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log);
+
+/// Summary of a finished run of `setup`: status, steps, and the scenario's metrics (absent when a
+/// diverged run ended before the metric window).
+RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall_seconds);
+
+/// A run's metrics.json document (controller, type, status, reason, t_end, steps, metrics).
+output::Json RunSummaryJson(const RunSummary& r);
 
 /// `uvtrack run`: one controller; writes out_dir/{log.csv, metrics.json, resolved_scenario.yaml, plots/}.
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const std::filesystem::path& out_dir,

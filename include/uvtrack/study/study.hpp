@@ -51,6 +51,8 @@ struct StudyOutcome {
   std::size_t diverged_runs = 0;   ///< runs that stopped with status diverged
   double wall_seconds = 0.0;
   std::size_t passed() const;
+  /// The check called `name`, or nullptr.
+  const Check* Find(const std::string& name) const;
 };
 
 /// Every study `uvtrack reproduce` knows.
