@@ -9,6 +9,7 @@
 #include "uvtrack/environment/environment.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 #include "uvtrack/reference/registry.hpp"
+#include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::scenario {
 
@@ -35,8 +36,7 @@ std::shared_ptr<const actuation::Actuation> BuildActuation(const actuation::Actu
 std::shared_ptr<const reference::ReferenceGenerator> BuildReference(const reference::ReferenceSpec& spec,
                                                                     const SourceMap& map, const std::string& path);
 
-struct EnvironmentConfig;
 /// Currents and disturbances (environment_factory.cpp); errors at environment.* keys.
-std::shared_ptr<const environment::Environment> BuildEnvironment(const EnvironmentConfig& c, const SourceMap& map);
+std::shared_ptr<const environment::Environment> BuildEnvironment(const EnvironmentSpec& c, const SourceMap& map);
 
 }  // namespace uvtrack::scenario

@@ -19,20 +19,24 @@ namespace uvtrack::scenario {
 namespace fs = std::filesystem;
 
 /// What a spec read from a file keeps of it: the parsed config (written back, with the spec's
-/// typed parts, as the resolved scenario), the source map for located messages, and facts about
-/// the built components the typed parts must stay consistent with.
+/// typed parts, as the resolved scenario), the source maps for located messages, and the vehicle
+/// as written.
 struct SpecSource {
   ScenarioConfig config;
   SourceMap map;
+  /// The actuation file's map when the actuation came from `actuation_file` (its messages point
+  /// into that file).
+  std::optional<SourceMap> actuation_map;
   VehicleConfig vehicle_config;
-  actuation::ActuationSpec actuation_config;
-  std::string actuation_type;
-  double actuation_control_period = 0.0;  ///< the period a rate-limited actuation was built for
 };
 
 struct Scenario::Impl {
   ScenarioSpec spec;
   SourceMap no_source_map;  ///< used for messages when the spec has no source
+  // The spec's components as built (immutable, shared by every run).
+  std::shared_ptr<const actuation::Actuation> actuation;
+  std::shared_ptr<const environment::Environment> environment;
+  std::shared_ptr<const reference::ReferenceGenerator> reference;
   std::vector<std::shared_ptr<const control::Controller>> controllers;
   // The realisation of the scenario's own seed (Build, plant_params, the resolved YAML header).
   model::VehicleParams plant;
@@ -40,6 +44,9 @@ struct Scenario::Impl {
   std::shared_ptr<const sim::Plant> plant_system;
 
   const SourceMap& map() const { return spec.source ? spec.source->map : no_source_map; }
+  const SourceMap& actuation_map() const {
+    return spec.source && spec.source->actuation_map ? *spec.source->actuation_map : map();
+  }
 };
 
 namespace {
@@ -142,11 +149,12 @@ VehicleSource ScenarioVehicle(const ScenarioConfig& cfg, const std::string& labe
   return v;
 }
 
-/// The actuation: `actuation_file` (+ actuation_overrides), inline `actuation`, the vehicle's
-/// default, or a generalized force on all DOFs.
-void LoadActuation(const ScenarioConfig& cfg, const ParsedVehicle& pv, const std::string& label,
-                   const fs::path& base_dir, double control_period, const SourceMap& map,
-                   std::shared_ptr<const actuation::Actuation>* actuation, actuation::ActuationSpec* actuation_config) {
+/// The effective actuation spec: `actuation_file` (+ actuation_overrides), inline `actuation`, the
+/// vehicle's default, or a generalized force on all DOFs. An actuation file's source map is kept
+/// in *actuation_map so that its errors point into that file when the spec is built.
+actuation::ActuationSpec ReadActuation(const ScenarioConfig& cfg, const ParsedVehicle& pv, const std::string& label,
+                                       const fs::path& base_dir, const SourceMap& map,
+                                       std::optional<SourceMap>* actuation_map) {
   const bool has_overrides = cfg.actuation_overrides.IsDefined() && !cfg.actuation_overrides.IsNull();
   if (cfg.actuation && cfg.actuation_file) {
     map.Fail("actuation_file", "give either 'actuation' (inline) or 'actuation_file', not both");
@@ -174,7 +182,7 @@ void LoadActuation(const ScenarioConfig& cfg, const ParsedVehicle& pv, const std
       DeepMerge(&target, cfg.actuation_overrides, "", &paths);
       for (const auto& p : paths) afiles.prefix_file["actuation." + p] = {label, "actuation_overrides."};
     }
-    SourceMap amap;
+    SourceMap& amap = actuation_map->emplace();
     amap.Record("", {af.string(), 1, 1, ""});
     YamlReader areader(YAML::Node(), "", &afiles, &amap);
     if (!anode.IsMap()) {
@@ -185,19 +193,11 @@ void LoadActuation(const ScenarioConfig& cfg, const ParsedVehicle& pv, const std
     for (const auto& [key, src] : afc.provenance) {
       if (src.empty()) amap.Fail("provenance." + key, "empty source");
     }
-    *actuation = BuildActuation(afc.actuation, control_period, amap, "actuation");
-    *actuation_config = afc.actuation;
-  } else if (cfg.actuation) {
-    *actuation = BuildActuation(*cfg.actuation, control_period, map, "actuation");
-    *actuation_config = *cfg.actuation;
-  } else if (pv.default_actuation) {
-    *actuation = pv.default_actuation;
-    *actuation_config = *pv.config.actuation;
-  } else {
-    const actuation::GeneralizedForceSpec gf;
-    *actuation = BuildActuation(gf, control_period, map, "actuation");
-    *actuation_config = gf;
+    return afc.actuation;
   }
+  if (cfg.actuation) return *cfg.actuation;
+  if (pv.config.actuation) return *pv.config.actuation;
+  return actuation::GeneralizedForceSpec{};
 }
 
 /// A controller's nominal model when it names another vehicle or overrides (nullopt: the
@@ -281,10 +281,7 @@ ScenarioSpec ReadSpec(YAML::Node root, const std::string& label, const fs::path&
     for (const auto& issue : model::CheckVehicleParams(spec.vehicle)) map.Fail("locked_dofs", issue.message);
   }
   spec.perturbation = cfg.perturbation;
-
-  LoadActuation(cfg, pv, label, base_dir, control_period, map, &spec.actuation, &src->actuation_config);
-  src->actuation_type = std::string(spec.actuation->type());
-  src->actuation_control_period = control_period;
+  spec.actuation = ReadActuation(cfg, pv, label, base_dir, map, &src->actuation_map);
 
   spec.simulation = cfg.simulation;
   try {
@@ -294,9 +291,8 @@ ScenarioSpec ReadSpec(YAML::Node root, const std::string& label, const fs::path&
   } catch (const Error& e) {
     map.Fail("sensors", e.what());
   }
-  spec.environment = BuildEnvironment(cfg.environment, map);
-  CheckVehicleInCurrent(spec.vehicle, cfg.environment, map);  // lumped added mass + current: refused
-  spec.reference = BuildReference(cfg.reference, map, "reference");
+  spec.environment = cfg.environment;
+  spec.reference = cfg.reference;
   spec.initial_state = cfg.initial_state;
   spec.seed = cfg.seed;
   spec.metrics = cfg.metrics;
@@ -331,44 +327,33 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   impl->spec = std::move(spec);
   ScenarioSpec& s = impl->spec;
   const SourceMap& map = impl->map();
-  if (!s.actuation || !s.environment || !s.reference) {
-    throw Error("scenario spec '" + s.name + "': actuation, environment and reference must be set");
-  }
   ResolveAndValidateSimulation(&s.simulation, s.metrics, map);
-  if (s.source && s.source->actuation_control_period != s.simulation.control_period &&
-      s.source->actuation_type == "generalized_force") {
-    // A rate-limited generalized force holds its slew per controller sample (docs/design.md).
-    map.Fail("simulation.control_period",
-             "the actuation was built for control_period = " + std::to_string(s.source->actuation_control_period) +
-                 " s; changing the control period of a loaded spec is not supported (set it in the file or with "
-                 "--set simulation.control_period=...)");
-  }
+  // A rate-limited generalized force holds its slew per controller sample: it is built for the
+  // spec's control period.
+  impl->actuation = BuildActuation(s.actuation, s.simulation.control_period, impl->actuation_map(), "actuation");
   try {
     const sensors::SensorSuite check(s.simulation.sensors);
     (void)check;
   } catch (const Error& e) {
     map.Fail("sensors", e.what());
   }
+  impl->environment = BuildEnvironment(s.environment, map);
+  CheckVehicleInCurrent(s.vehicle, s.environment, map);  // lumped added mass + current: refused
+  impl->reference = BuildReference(s.reference, map, "reference");
   for (const auto& issue : model::CheckVehicleParams(s.vehicle)) map.Fail("vehicle", issue.key + ": " + issue.message);
-  if (!s.source && std::string_view(s.environment->current().type()) != "none") {
-    // A spec built in code: the environment is a built object, so any current counts as non-zero.
-    const model::CurrentSupport support = model::CheckCurrentSupport(s.vehicle);
-    if (!support.supported) map.Fail("environment.current", support.reason);
-  }
   impl->plant = RealizePlant(s, s.seed, &impl->perturbation_factors, map);
 
   const DofMask locked = impl->plant.locked;
-  const DofMask act = s.actuation->actuated();
+  const DofMask act = impl->actuation->actuated();
   if ((act.bits & ~locked.bits) == 0) map.Fail("actuation", "no actuated DOF is free: every actuated DOF is locked");
-  if (s.reference->horizon() < s.simulation.duration) {
-    const std::string where = (s.source && !s.source->config.reference.trajectory) ? "reference.stages"
-                                                                                   : "reference.trajectory.duration";
-    map.Fail(where, "the reference is computed only up to t = " + std::to_string(s.reference->horizon()) +
+  if (impl->reference->horizon() < s.simulation.duration) {
+    const std::string where = s.reference.trajectory ? "reference.trajectory.duration" : "reference.stages";
+    map.Fail(where, "the reference is computed only up to t = " + std::to_string(impl->reference->horizon()) +
                         " s but the run lasts simulation.duration = " + std::to_string(s.simulation.duration) +
                         " s; make the trajectory's duration at least the run's (or shorten the run)");
   }
-  impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant), s.actuation,
-                                                    s.environment);
+  impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant),
+                                                    impl->actuation, impl->environment);
   if (std::abs(s.initial_state.rpy[1]) >= 1.5707963267948966) {
     map.Fail("initial_state.attitude", "initial pitch must be inside (-pi/2, pi/2)");
   }
@@ -377,9 +362,10 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   control::ControllerBuildContext bctx;
   bctx.control.period = s.simulation.control_period;
   bctx.control.actuated = DofMask{act.bits & ~locked.bits};
-  bctx.control.tau_min = s.actuation->tau_min();
-  bctx.control.tau_max = s.actuation->tau_max();
-  bctx.control.constraints = std::shared_ptr<const actuation::ActuationConstraints>(s.actuation, &s.actuation->constraints());
+  bctx.control.tau_min = impl->actuation->tau_min();
+  bctx.control.tau_max = impl->actuation->tau_max();
+  bctx.control.constraints =
+      std::shared_ptr<const actuation::ActuationConstraints>(impl->actuation, &impl->actuation->constraints());
   for (std::size_t i = 0; i < s.controllers.size(); ++i) {
     const ControllerEntry& e = s.controllers[i];
     const std::string kp = "controllers[" + std::to_string(i) + "]";
@@ -421,6 +407,8 @@ const std::string& Scenario::description() const { return impl_->spec.descriptio
 std::size_t Scenario::num_controllers() const { return impl_->controllers.size(); }
 const std::string& Scenario::controller_name(std::size_t i) const { return impl_->spec.controllers.at(i).name; }
 const model::VehicleParams& Scenario::plant_params() const { return impl_->plant; }
+const sim::Plant& Scenario::plant() const { return *impl_->plant_system; }
+const reference::ReferenceGenerator& Scenario::reference() const { return *impl_->reference; }
 const model::VehicleParams& Scenario::nominal_params() const { return impl_->spec.vehicle; }
 MetricWindow Scenario::metric_window() const { return impl_->spec.metrics; }
 
@@ -437,9 +425,9 @@ RunSetup Scenario::Realize(std::size_t i, std::uint64_t run_seed) const {
   if (s.perturbation && !s.perturbation->seed && run_seed != s.seed) {
     plant = std::make_shared<sim::Plant>(
         std::make_shared<model::VehicleModel>(RealizePlant(s, run_seed, &r.perturbation_factors, impl_->map())),
-        s.actuation, s.environment);
+        impl_->actuation, impl_->environment);
   }
-  r.simulator = std::make_shared<sim::Simulator>(plant, s.reference, impl_->controllers[i], s.simulation);
+  r.simulator = std::make_shared<sim::Simulator>(plant, impl_->reference, impl_->controllers[i], s.simulation);
   r.initial_state = s.initial_state;
   r.seed = run_seed;
   return r;
@@ -456,8 +444,8 @@ std::string Scenario::ResolvedYaml() const {
   const ScenarioSpec& s = impl_->spec;
   if (!s.source) {
     throw Error("scenario '" + s.name +
-                "' was built from a spec without a source file; it cannot be written as YAML (its environment, "
-                "actuation and reference are built objects)");
+                "' was built from a spec without a source file; it cannot be written as YAML (its vehicle is a "
+                "VehicleParams value, not a vehicle file)");
   }
   ScenarioConfig cfg = s.source->config;
   cfg.name = s.name;
@@ -475,7 +463,9 @@ std::string Scenario::ResolvedYaml() const {
   cfg.seed = s.seed;
   cfg.perturbation = s.perturbation;
   cfg.metrics = s.metrics;
-  cfg.actuation = s.source->actuation_config;
+  cfg.environment = s.environment;
+  cfg.reference = s.reference;
+  cfg.actuation = s.actuation;
   cfg.actuation_file.reset();  // the effective actuation is written inline
   cfg.actuation_overrides = YAML::Node();
   VehicleConfig v = s.source->vehicle_config;
@@ -518,7 +508,7 @@ std::vector<std::string> Scenario::EffectSummary() const {
   }
   out.push_back("locked DOFs: " + (locks.empty() ? std::string("none") : locks));
   const bool from_file = s.source && s.source->config.actuation_file;
-  out.push_back("actuation: " + std::string(s.actuation->type()) +
+  out.push_back("actuation: " + std::string(impl_->actuation->type()) +
                 (from_file ? " (from actuation_file " + *s.source->config.actuation_file + ")" : std::string()));
   if (s.simulation.sensors.enabled) {
     const auto& sp = s.simulation.sensors;
@@ -530,8 +520,8 @@ std::vector<std::string> Scenario::EffectSummary() const {
   } else {
     out.push_back("sensors: off (controller sees the true state)");
   }
-  out.push_back("current: " + std::string(s.environment->current().type()));
-  const std::size_t n_dist = s.source ? s.source->config.environment.disturbances.size() : 0;
+  out.push_back("current: " + std::string(impl_->environment->current().type()));
+  const std::size_t n_dist = s.environment.disturbances.size();
   out.push_back("disturbances: " + (n_dist == 0 ? std::string("none") : std::to_string(n_dist) + " term(s)"));
   if (s.perturbation && !s.perturbation->parameters.empty()) {
     std::string ps;

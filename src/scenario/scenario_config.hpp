@@ -18,59 +18,6 @@
 
 namespace uvtrack::scenario {
 
-/// An `environment.disturbances[]` entry: a registered disturbance type stored inline (its `type`
-/// key selects the alternative, environment/registry.hpp). An entry without `type:` is read as
-/// environment::DefaultDisturbance, and that type is written back without the key, so the
-/// scenarios written before the registry read and resolve unchanged.
-struct DisturbanceEntryConfig {
-  using IsConfigStruct = void;
-  environment::DisturbanceSpec spec;
-  template <class A>
-  void Serialize(A* a) {
-    SerializeEntry(a, &spec);
-  }
-
- private:
-  static void SerializeEntry(YamlReader* a, environment::DisturbanceSpec* spec) {
-    // A disturbance names its DOF `dof`; a misspelt one gets the scenario format's DOF message
-    // (the one of locked_dofs and actuation.dofs) rather than the generic enum message.
-    const YAML::Node dof = a->node()["dof"];
-    if (dof.IsDefined() && dof.IsScalar() && DofFromName(dof.Scalar()) < 0) {
-      a->Fail(dof, std::string(a->path()).append(".dof"),
-              std::string("unknown DOF '").append(dof.Scalar()).append("'; use surge, sway, heave, roll, pitch or yaw"));
-    }
-    if (a->node()["type"].IsDefined()) {
-      a->VisitInlineVariant(spec);
-      return;
-    }
-    environment::DefaultDisturbance d;
-    d.Serialize(a);
-    *spec = std::move(d);
-  }
-  static void SerializeEntry(YamlWriter* a, environment::DisturbanceSpec* spec) {
-    if (auto* d = std::get_if<environment::DefaultDisturbance>(spec)) {
-      d->Serialize(a);
-      return;
-    }
-    a->VisitInlineVariant(spec);
-  }
-  template <class A>
-  static void SerializeEntry(A* a, environment::DisturbanceSpec* spec) {
-    a->VisitInlineVariant(spec);
-  }
-};
-
-struct EnvironmentConfig {
-  using IsConfigStruct = void;
-  environment::CurrentSpec current = environment::NoCurrentParams{};
-  std::vector<DisturbanceEntryConfig> disturbances;
-  template <class A>
-  void Serialize(A* a) {
-    a->Visit("current", &current);
-    a->Visit("disturbances", &disturbances);
-  }
-};
-
 // ---- sensors (docs/simulation.md §4); defaults = seed paper 000 §III-A ----
 
 struct AttitudeSensorConfig {
@@ -170,7 +117,7 @@ struct ScenarioConfig {
   YAML::Node vehicle_overrides;  ///< partial vehicle mapping deep-merged before parsing
   std::vector<std::string> locked_dofs;
   std::optional<model::PerturbationSpec> perturbation;
-  EnvironmentConfig environment;
+  EnvironmentSpec environment;
   std::optional<actuation::ActuationSpec> actuation;
   std::optional<std::string> actuation_file;  ///< a name in <data>/vehicles/actuation/ or a path
   YAML::Node actuation_overrides;             ///< partial actuation mapping merged into the file's

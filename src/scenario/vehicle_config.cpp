@@ -126,7 +126,7 @@ std::vector<std::string> NumericKeyPaths(const VehicleConfig& c) {
   return k;
 }
 
-void CheckVehicleInCurrent(const model::VehicleParams& plant, const EnvironmentConfig& environment,
+void CheckVehicleInCurrent(const model::VehicleParams& plant, const EnvironmentSpec& environment,
                            const SourceMap& map) {
   if (!uvtrack::environment::MayBeNonZero(environment.current)) return;
   const model::CurrentSupport support = model::CheckCurrentSupport(plant);

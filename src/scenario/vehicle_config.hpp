@@ -8,6 +8,7 @@
 #include "scenario/archive.hpp"
 #include "uvtrack/actuation/registry.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
+#include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::scenario {
 
@@ -111,10 +112,9 @@ std::vector<std::string> NumericKeyPaths(const VehicleConfig& c);
 /// Keys not covered by a provenance entry (equal or prefix).
 std::vector<std::string> MissingProvenance(const VehicleConfig& c);
 
-struct EnvironmentConfig;
 /// Fails at `environment.current` (model::CheckCurrentSupport's reason) when the scenario's current
 /// is not identically zero and the plant vehicle may not be simulated in one.
-void CheckVehicleInCurrent(const model::VehicleParams& plant, const EnvironmentConfig& environment,
+void CheckVehicleInCurrent(const model::VehicleParams& plant, const EnvironmentSpec& environment,
                            const SourceMap& map);
 
 DofMask ParseDofList(const std::vector<std::string>& names, const SourceMap& map, const std::string& path);

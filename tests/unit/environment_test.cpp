@@ -297,7 +297,7 @@ TEST(EnvironmentScenario, EntriesWithoutTypeAreTermsAndAreWrittenWithoutOne) {
                               "    - {dof: yaw, constant: 0.5}\n"
                               "    - {type: term, dof: surge, amplitude: 1.0, omega: 0.5, t_end: 1.5}\n"
                               "    - {type: gauss_markov, dof: sway, sigma: 2.0, time_constant: 5.0}\n");
-  const auto& d = s.spec().environment->disturbances();
+  const auto& d = s.plant().environment().disturbances();
   ASSERT_EQ(d.size(), 3u);
   EXPECT_EQ(d[0]->type(), "term");
   EXPECT_EQ(d[1]->type(), "term");

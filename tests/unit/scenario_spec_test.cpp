@@ -12,6 +12,7 @@
 
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/control/open_loop.hpp"
+#include "uvtrack/actuation/thrusters.hpp"
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 #include "uvtrack/scenario/vector_archive.hpp"
@@ -175,11 +176,120 @@ TEST(VectorArchive, UnknownOrRepeatedFieldsAreErrors) {
             std::string::npos);
 }
 
+TEST(ScenarioSpec, EnvironmentActuationAndReferenceAreEditableValues) {
+  ScenarioSpec spec = Perturbed().spec();
+  // The environment, the actuation and the reference are the registries' typed specs.
+  ASSERT_TRUE(std::holds_alternative<environment::NoCurrentParams>(spec.environment.current));
+  ASSERT_TRUE(std::holds_alternative<actuation::ThrusterParams>(spec.actuation));  // the vehicle's own
+  ASSERT_TRUE(spec.reference.trajectory.has_value());
+  spec.environment.current = environment::ConstantCurrentParams{.velocity = Vector3(0.25, -0.1, 0.0)};
+  environment::DisturbanceTerm term;
+  term.dof = Dof::kYaw;
+  term.constant = 0.5;
+  spec.environment.disturbances.push_back(DisturbanceEntry{term});
+  std::get<reference::ConstantParams>(*spec.reference.trajectory).position = Vector3(2.0, 0.0, 2.0);
+  std::get<actuation::ThrusterParams>(spec.actuation).thrusters[0].f_max *= 0.5;
+  const Scenario s = Scenario::FromSpec(spec);
+  environment::EnvironmentState env = s.plant().environment().CreateState(1);
+  EXPECT_EQ(s.plant().environment().current().VelocityN(0.0, env), Vector3(0.25, -0.1, 0.0));
+  ASSERT_EQ(s.plant().environment().disturbances().size(), 1u);
+  reference::ReferenceSample sample;
+  s.reference().Sample(0.0, s.reference().CreateState(), &sample);
+  EXPECT_EQ(Vector3(sample.eta.head<3>()), Vector3(2.0, 0.0, 2.0));
+  const auto& thrusters = dynamic_cast<const actuation::ThrusterActuation&>(s.plant().actuation());
+  EXPECT_EQ(thrusters.params().thrusters[0].f_max, std::get<actuation::ThrusterParams>(spec.actuation).thrusters[0].f_max);
+  // The resolved YAML is written from the edited values and loads back to them.
+  const Scenario back = Scenario::FromText(s.ResolvedYaml(), "resolved.yaml", ".");
+  EXPECT_EQ(std::get<environment::ConstantCurrentParams>(back.spec().environment.current).velocity,
+            Vector3(0.25, -0.1, 0.0));
+  ASSERT_EQ(back.spec().environment.disturbances.size(), 1u);
+  EXPECT_EQ(std::get<environment::DisturbanceTerm>(back.spec().environment.disturbances[0].spec).constant, 0.5);
+  EXPECT_EQ(std::get<reference::ConstantParams>(*back.spec().reference.trajectory).position,
+            Vector3(2.0, 0.0, 2.0));
+  EXPECT_EQ(std::get<actuation::ThrusterParams>(back.spec().actuation).thrusters[0].f_max,
+            std::get<actuation::ThrusterParams>(spec.actuation).thrusters[0].f_max);
+  EXPECT_EQ(back.ResolvedYaml(), s.ResolvedYaml());
+}
+
+TEST(ScenarioSpec, EditedComponentSpecsAreValidatedAtTheirKeys) {
+  ScenarioSpec spec = Perturbed().spec();
+  spec.environment.current =
+      environment::ConstantCurrentParams{.velocity = Vector3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0)};
+  std::string m = Message([&] { (void)Scenario::FromSpec(spec); });
+  EXPECT_NE(m.find("perturbed.yaml"), std::string::npos) << m;
+  EXPECT_NE(m.find("environment.current.velocity: the current velocity must be finite"), std::string::npos) << m;
+  spec = Perturbed().spec();
+  std::get<actuation::ThrusterParams>(spec.actuation).time_constant = -1.0;
+  std::get<actuation::ThrusterParams>(spec.actuation).dynamics = actuation::ThrusterParams::Dynamics::kFirstOrder;
+  m = Message([&] { (void)Scenario::FromSpec(spec); });
+  EXPECT_NE(m.find("actuation.time_constant"), std::string::npos) << m;
+  spec = Perturbed().spec();
+  std::get<reference::ConstantParams>(*spec.reference.trajectory).position[1] =
+      std::numeric_limits<double>::infinity();
+  m = Message([&] { (void)Scenario::FromSpec(spec); });
+  EXPECT_NE(m.find("reference.trajectory.position"), std::string::npos) << m;
+}
+
+TEST(ScenarioSpec, ControlPeriodOfALoadedSpecCanChangeWithARateLimitedActuation) {
+  // The actuation is built from its spec for the spec's control period, so a rate-limited
+  // generalized force (its slew is held per controller sample) follows an edited period.
+  const Scenario s = Scenario::FromText(R"(
+name: rate_limited
+vehicle: bluerov2_heavy
+actuation: {type: generalized_force, rate_limits: {surge: 10}}
+reference:
+  trajectory: {type: constant, position: [1, 0, 0]}
+controllers:
+  - {name: pid, type: pid, kp: [60, 60, 60, 20, 20, 20], kd: [80, 80, 80, 8, 8, 8]}
+simulation: {dt: 0.01, duration: 1}
+)",
+                                        "rate_limited.yaml", ".");
+  ScenarioSpec spec = s.spec();
+  spec.simulation.control_period = 0.05;
+  spec.simulation.log_period = 0.05;
+  const Scenario t = Scenario::FromSpec(spec);
+  const RunSetup r = t.Build(0);
+  const sim::RunResult out = r.simulator->Run(r.initial_state, 1);
+  ASSERT_GT(out.log.rows(), 2);
+  // The applied surge force rises by at most rate * period per sample.
+  const auto& names = out.log.names();
+  const auto it = std::find(names.begin(), names.end(), "tau.X");
+  ASSERT_NE(it, names.end());
+  const auto col = out.log.column(static_cast<int>(it - names.begin()));
+  EXPECT_NEAR(col[1] - col[0], 10.0 * 0.05, 1e-9);
+}
+
+TEST(VectorArchive, ComponentSpecsContributeTheirFields) {
+  const ScenarioSpec spec = Perturbed().spec();
+  const std::vector<std::string> names = VectorArchive::Names(spec);
+  for (const char* n : {"reference.trajectory.position[0]", "reference.fixed_attitude[2]",
+                        "actuation.thrusters[0].position[1]", "actuation.thrusters[7].max", "actuation.time_constant"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+  // A current's fields, varied without text: the run sees the new value.
+  ScenarioSpec with_current = spec;
+  with_current.environment.current = environment::ConstantCurrentParams{};
+  const VectorArchive va(with_current, {{"environment.current.velocity[1]"}});
+  ASSERT_EQ(va.size(), 1);
+  va.Set(Eigen::VectorXd::Constant(1, 0.4), &with_current);
+  const Scenario s = Scenario::FromSpec(with_current);
+  environment::EnvironmentState env = s.plant().environment().CreateState(1);
+  EXPECT_EQ(s.plant().environment().current().VelocityN(3.0, env), Vector3(0.0, 0.4, 0.0));
+  // Maps by key and ranges as [min, max].
+  ScenarioSpec gf = spec;
+  actuation::GeneralizedForceSpec g;
+  g.limits["surge"] = Range{-20.0, 30.0};
+  gf.actuation = g;
+  const std::vector<std::string> gnames = VectorArchive::Names(gf);
+  EXPECT_NE(std::find(gnames.begin(), gnames.end(), "actuation.limits.surge[1]"), gnames.end());
+  EXPECT_EQ(VectorArchive(gf, {{"actuation.limits.surge"}}).Get(gf), Eigen::Vector2d(-20.0, 30.0));
+}
+
 TEST(ScenarioSpec, ControlContextCarriesTheActuationConstraints) {
   const Scenario s = Perturbed();
   const control::ControlContext ctx = s.Build(0).simulator->context();
   ASSERT_NE(ctx.constraints, nullptr);
-  const actuation::ActuationConstraints& c = s.spec().actuation->constraints();
+  const actuation::ActuationConstraints& c = s.plant().actuation().constraints();
   EXPECT_EQ(ctx.constraints.get(), &c);  // shares the actuation's own set
   EXPECT_EQ(ctx.constraints->num_inputs(), 8);  // the BlueROV2 Heavy's eight thrusters
 }

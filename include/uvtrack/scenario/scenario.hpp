@@ -9,15 +9,19 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "uvtrack/actuation/actuation.hpp"
+#include "uvtrack/actuation/registry.hpp"
 #include "uvtrack/common/serialize.hpp"
 #include "uvtrack/control/registry.hpp"
 #include "uvtrack/environment/environment.hpp"
+#include "uvtrack/environment/registry.hpp"
 #include "uvtrack/model/perturbation.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 #include "uvtrack/reference/reference.hpp"
+#include "uvtrack/reference/registry.hpp"
 #include "uvtrack/sim/simulator.hpp"
 
 namespace uvtrack::scenario {
@@ -90,25 +94,60 @@ struct ControllerEntry {
   }
 };
 
+class YamlReader;  // the scenario file's archives (private, src/scenario/archive.hpp)
+class YamlWriter;
+
+/// An `environment.disturbances[]` entry: a registered disturbance type stored inline (its `type`
+/// key selects the alternative, environment/registry.hpp). In a scenario file an entry without
+/// `type:` is read as environment::DefaultDisturbance, and that type is written back without the
+/// key, so the scenarios written before the registry read and resolve unchanged.
+struct DisturbanceEntry {
+  environment::DisturbanceSpec spec = environment::DefaultDisturbance{};
+  template <class A>
+  void Serialize(A* a) {
+    if constexpr (std::is_same_v<A, YamlReader> || std::is_same_v<A, YamlWriter>) {
+      SerializeYaml(a);
+    } else {
+      a->VisitInlineVariant(&spec);
+    }
+  }
+  void SerializeYaml(YamlReader* a);  // src/scenario/environment_factory.cpp
+  void SerializeYaml(YamlWriter* a);
+};
+
+/// The scenario's `environment:` section as a typed value: the current and the disturbances.
+struct EnvironmentSpec {
+  environment::CurrentSpec current = environment::NoCurrentParams{};
+  std::vector<DisturbanceEntry> disturbances;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("current", &current);
+    a->Visit("disturbances", &disturbances);
+  }
+};
+
 /// Private: the file a spec was read from (its locations for messages, the parts written back into
 /// resolved_scenario.yaml). Null for a spec built in code.
 struct SpecSource;
 
 /// A scenario as a typed, YAML-free value (docs/design.md "Scenarios: spec, realize, vary").
 ///
-/// The fields visited by Serialize — controllers (every gain), simulation, initial state, seed,
-/// perturbation, metric window — and the vehicle are plain values to edit in C++, to vary through a
-/// VectorArchive, and to hand to Scenario::FromSpec, which validates them with the same located
-/// messages as a file. Environment, actuation and reference are held as built, immutable
-/// components: they can be replaced, not yet edited field by field.
+/// Every part is a plain value — the typed specs of the registries, not built objects — to edit in
+/// C++, to vary through a VectorArchive, and to hand to Scenario::FromSpec, which validates and
+/// builds them with the same located messages as a file. Serialize visits them under their key
+/// paths in the scenario format (`environment.current.velocity[0]`, `actuation.time_constant`,
+/// `reference.trajectory.radius`, `controllers[0].kp[2]`, ...); the vehicle is a VehicleParams
+/// value, set directly.
 struct ScenarioSpec {
   std::string name;
   std::string description;
   model::VehicleParams vehicle;  ///< the vehicle as described (controllers' default nominal model)
   std::optional<model::PerturbationSpec> perturbation;
-  std::shared_ptr<const actuation::Actuation> actuation;
-  std::shared_ptr<const environment::Environment> environment;
-  std::shared_ptr<const reference::ReferenceGenerator> reference;
+  /// The effective actuation: the scenario's `actuation` or `actuation_file`, else the vehicle's
+  /// own, else a generalized force on every DOF.
+  actuation::ActuationSpec actuation = actuation::GeneralizedForceSpec{};
+  EnvironmentSpec environment;
+  reference::ReferenceSpec reference;
   std::vector<ControllerEntry> controllers;
   sim::SimulationConfig simulation;  ///< includes the sensor models
   sim::InitialState initial_state;
@@ -124,6 +163,9 @@ struct ScenarioSpec {
     a->Visit("seed", &seed);
     a->Visit("perturbation", &perturbation);
     a->Visit("metrics", &metrics);
+    a->Visit("environment", &environment);
+    a->Visit("actuation", &actuation);
+    a->Visit("reference", &reference);
   }
 };
 
@@ -156,8 +198,10 @@ class Scenario {
   std::string ResolvedYaml() const;
   /// Human-readable list of the effects that are on (current, disturbances, perturbation, locks).
   std::vector<std::string> EffectSummary() const;
-  /// The plant of the scenario's own seed.
+  /// The plant of the scenario's own seed (model, actuation and environment as built).
   const model::VehicleParams& plant_params() const;
+  const sim::Plant& plant() const;
+  const reference::ReferenceGenerator& reference() const;
   const model::VehicleParams& nominal_params() const;
   MetricWindow metric_window() const;
 

@@ -10,8 +10,12 @@
 //   Scenario edited = Scenario::FromSpec(spec);
 //
 // A field's name is its key path in the scenario format: `controllers[0].kp[3]`,
-// `simulation.dt`, `perturbation.fraction`, `controllers[1].gains.m[0]`. Vectors (Vector3,
-// Vector6, lists of numbers) are expanded element by element; an optional field is a field only
+// `simulation.dt`, `perturbation.fraction`, `controllers[1].gains.m[0]`,
+// `environment.current.velocity[0]`, `reference.trajectory.radius`. A registry's spec (a
+// controller, current, disturbance, actuation or trajectory type) contributes the fields of the
+// type it holds; its type is not a field. Vectors (Vector3, Vector6, lists of numbers) and ranges
+// ([min, max]) are expanded element by element, maps by key (`actuation.limits.surge[1]`); an
+// optional field is a field only
 // while it holds a value; integers, booleans, strings and enums are not (they are not
 // continuous).
 #pragma once
@@ -55,11 +59,25 @@ class FieldCollector {
       out_->emplace_back(path, v);
     } else if constexpr (std::is_same_v<T, Vector3> || std::is_same_v<T, Vector6>) {
       for (int i = 0; i < v->size(); ++i) out_->emplace_back(path + "[" + std::to_string(i) + "]", &(*v)[i]);
+    } else if constexpr (std::is_same_v<T, Range>) {  // written [min, max]
+      out_->emplace_back(path + "[0]", &v->min);
+      out_->emplace_back(path + "[1]", &v->max);
+    } else if constexpr (requires { typename T::key_type; typename T::mapped_type; }) {  // std::map by name
+      if constexpr (std::is_same_v<typename T::key_type, std::string>) {
+        for (auto& [k, x] : *v) Collect(path + "." + k, &x);
+      }
     } else if constexpr (requires { typename T::value_type; v->has_value(); }) {  // std::optional
       if (v->has_value()) Collect(path, &**v);
     } else if constexpr (requires { v->size(); (*v)[0]; typename T::allocator_type; } &&
                          !std::is_same_v<T, std::string>) {  // std::vector
       for (std::size_t i = 0; i < v->size(); ++i) Collect(path + "[" + std::to_string(i) + "]", &(*v)[i]);
+    } else if constexpr (requires { std::variant_size<T>::value; }) {  // a registry's spec: the held type's fields
+      std::visit(
+          [&](auto& alt) {
+            FieldCollector sub(path, out_);
+            alt.Serialize(&sub);
+          },
+          *v);
     } else if constexpr (requires(FieldCollector* a) { v->Serialize(a); }) {
       FieldCollector sub(path, out_);
       v->Serialize(&sub);
