@@ -122,6 +122,9 @@ struct VirtualControl {
   Vector6 nu_d_ddot_rest = Vector6::Zero();  ///< nu_d_ddot with nu_dot = 0
   /// The outer loop's outcome (an optimizing guidance law: MPC). A cascade reports it as its own.
   ControlStatus status = ControlStatus::kOk;
+  /// The DOFs whose nu_d the outer loop commands (a state-transform MPC commands u, w, q while
+  /// diving); an inner loop leaves the others uncontrolled. Default: all.
+  DofMask commanded = DofMask::All();
 };
 
 /// Outer (kinematic) loop: pose error -> desired body velocity and its derivatives.
