@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/common/text_file.hpp"
 
 namespace uvtrack::output {
 
@@ -155,18 +156,8 @@ void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
 }
 
 sim::Log ReadLogCsv(const std::filesystem::path& path) {
-  FilePtr f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw Error("cannot open " + path.string() + " for reading: " + std::strerror(errno));
-  std::string text;
-  char chunk[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(chunk, 1, sizeof chunk, f.get());
-    text.append(chunk, n);
-    if (n < sizeof chunk) {
-      if (std::ferror(f.get())) throw Error("cannot read " + path.string() + ": " + std::strerror(errno));
-      break;
-    }
-  }
+  // A log of a long run is large: allow 1 GiB (about 4e6 rows of 30 columns).
+  const std::string text = ReadTextFile(path, "log CSV file", std::size_t{1} << 30);
   if (text.empty()) throw Error(path.string() + ": empty file, expected a header row with column names");
 
   std::size_t pos = 0;

@@ -14,16 +14,38 @@ namespace fs = std::filesystem;
 namespace {
 
 // Normalise ("out/run1/." -> "out/run1") so the staging folder is a sibling, never a child.
+// The root ("/", whose parent is itself) is returned as it is.
 fs::path Normalised(const fs::path& out) {
+  if (out.empty()) throw Error("--out is empty; give the folder the results go to (e.g. --out out/run1)");
   fs::path p = fs::absolute(out).lexically_normal();
-  while (!p.empty() && (p.filename().empty() || p.filename() == ".")) p = p.parent_path();
+  while (!p.empty() && p != p.parent_path() && (p.filename().empty() || p.filename() == ".")) p = p.parent_path();
   return p;
 }
 
-}  // namespace
+/// Runs a filesystem step; a std::filesystem error (a name too long, no permission, ...) becomes
+/// a uvtrack::Error naming the --out path.
+template <class F>
+auto Checked(const fs::path& out, const F& step) -> decltype(step()) {
+  try {
+    return step();
+  } catch (const fs::filesystem_error& e) {
+    throw Error("--out " + out.string() + ": " + e.code().message() + "; choose another folder");
+  }
+}
 
-void StagedDirectory::CheckDestination(const fs::path& out, const std::string& marker) {
+void CheckDestinationUnchecked(const fs::path& out, const std::string& marker) {
   const fs::path dest = Normalised(out);
+  // Every folder name must fit the file system (255 bytes), the last one with the staging
+  // folder's ".NAME.partial-PID" around it.
+  constexpr std::size_t kNameMax = 255, kStagingExtra = 1 + 9 + 10;
+  for (const auto& part : dest) {
+    const bool last = part == dest.filename();
+    if (part.string().size() + (last ? kStagingExtra : 0) > kNameMax) {
+      throw Error("--out " + out.string() + ": the folder name '" + part.string().substr(0, 40) + "...' is too long (" +
+                  std::to_string(part.string().size()) + " bytes; at most " +
+                  std::to_string(kNameMax - (last ? kStagingExtra : 0)) + "); choose a shorter --out");
+    }
+  }
   const fs::path cwd = fs::current_path().lexically_normal();
   const auto rel = cwd.lexically_relative(dest);
   if (dest == dest.root_path() || (!rel.empty() && *rel.begin() != "..")) {
@@ -39,9 +61,15 @@ void StagedDirectory::CheckDestination(const fs::path& out, const std::string& m
   }
 }
 
+}  // namespace
+
+void StagedDirectory::CheckDestination(const fs::path& out, const std::string& marker) {
+  Checked(out, [&] { CheckDestinationUnchecked(out, marker); });
+}
+
 StagedDirectory::StagedDirectory(const fs::path& out, std::string marker) {
   CheckDestination(out, marker);
-  out_ = Normalised(out);
+  out_ = Checked(out, [&] { return Normalised(out); });
   const fs::path parent = out_.parent_path();
   std::error_code ec;
   fs::create_directories(parent, ec);
@@ -53,7 +81,7 @@ StagedDirectory::StagedDirectory(const fs::path& out, std::string marker) {
   dir_ = parent / staging_name;
   fs::remove_all(dir_, ec);
   fs::create_directories(dir_, ec);
-  if (ec) throw Error("cannot create " + dir_.string() + ": " + ec.message());
+  if (ec) throw Error("cannot create " + dir_.string() + ": " + ec.message() + "; choose another --out");
 }
 
 StagedDirectory::~StagedDirectory() {

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "uvtrack/common/text_file.hpp"
+
 namespace uvtrack::scenario {
 
 namespace {
@@ -321,13 +323,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file_label) {
   }
 }
 
-YAML::Node LoadYamlFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseYaml(ss.str(), path);
-}
+YAML::Node LoadYamlFile(const std::string& path) { return ParseYaml(ReadTextFile(path, "YAML file"), path); }
 
 namespace {
 
@@ -336,39 +332,53 @@ struct PathPart {
   int index = -1;  // >= 0 for a list index
 };
 
+/// A list index of a key path: digits only, at most kMaxIndex (no list in a scenario is longer).
+int ParseIndex(const std::string& digits, const std::string& assignment) {
+  constexpr int kMaxIndex = 999999;
+  int v = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
+      end != digits.data() + digits.size() || v > kMaxIndex) {
+    throw Error("--set " + assignment + ": list index '" + digits + "' is not a number from 0 to " +
+                std::to_string(kMaxIndex));
+  }
+  return v;
+}
+
+/// key ( '.' key | '[' index ']' )*, keys non-empty. A key of digits only is a list index.
 std::vector<PathPart> SplitPath(const std::string& path, const std::string& assignment) {
-  std::vector<PathPart> parts;
-  std::string cur;
-  auto flush = [&]() {
-    if (!cur.empty()) {
-      const bool numeric = cur.find_first_not_of("0123456789") == std::string::npos;
-      if (numeric) {
-        parts.push_back({"", std::stoi(cur)});
-      } else {
-        parts.push_back({cur, -1});
-      }
-      cur.clear();
-    }
+  const auto fail = [&](const std::string& why) -> void {
+    throw Error("--set " + assignment + ": " + why + " (key paths look like simulation.dt or controllers[0].kp[2])");
   };
-  for (std::size_t i = 0; i < path.size(); ++i) {
+  std::vector<PathPart> parts;
+  std::size_t i = 0;
+  bool expect_key = true;  // at the start and after '.'
+  while (i < path.size()) {
     const char c = path[i];
-    if (c == '.') {
-      flush();
-    } else if (c == '[') {
-      flush();
+    if (c == '[') {
+      if (parts.empty() || expect_key) fail("'[' must follow a key");
       const auto close = path.find(']', i);
-      if (close == std::string::npos) throw Error("--set " + assignment + ": unbalanced '[' in key path");
-      const std::string idx = path.substr(i + 1, close - i - 1);
-      if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos) {
-        throw Error("--set " + assignment + ": list index '" + idx + "' is not a number");
-      }
-      parts.push_back({"", std::stoi(idx)});
-      i = close;
+      if (close == std::string::npos) fail("unbalanced '[' in key path");
+      parts.push_back({"", ParseIndex(path.substr(i + 1, close - i - 1), assignment)});
+      i = close + 1;
+      expect_key = false;
+    } else if (c == '.') {
+      if (expect_key) fail(parts.empty() ? "the key path starts with '.'" : "empty key between two '.'");
+      expect_key = true;
+      ++i;
+    } else if (c == ']') {
+      fail("unbalanced ']' in key path");
     } else {
-      cur += c;
+      if (!expect_key) fail("expected '.' or '[' after ']'");
+      const std::size_t end = path.find_first_of(".[]", i);
+      const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      const bool numeric = key.find_first_not_of("0123456789") == std::string::npos;
+      parts.push_back(numeric ? PathPart{"", ParseIndex(key, assignment)} : PathPart{key, -1});
+      i += key.size();
+      expect_key = false;
     }
   }
-  flush();
+  if (expect_key) fail(parts.empty() ? "empty key path" : "the key path ends with '.'");
   return parts;
 }
 
@@ -382,7 +392,10 @@ std::string ApplySetOverride(YAML::Node* root, const std::string& assignment) {
   const std::string path = assignment.substr(0, eq);
   const std::string value_text = assignment.substr(eq + 1);
   const auto parts = SplitPath(path, assignment);
-  if (parts.empty()) throw Error("--set " + assignment + ": empty key path");
+  if (value_text.empty()) {
+    throw Error("--set " + assignment + ": no value after '='; give one (e.g. " + path +
+                "=0.005), or leave the --set out to keep the file's value");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(value_text);

@@ -12,6 +12,7 @@
 #include "scenario/scenario_config.hpp"
 #include "scenario/vehicle_config.hpp"
 #include "scenario/vehicle_loading.hpp"
+#include "uvtrack/common/text_file.hpp"
 #include "uvtrack/model/vehicle_model.hpp"
 
 namespace uvtrack::scenario {
@@ -385,11 +386,7 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
 // ---------------------------------------------------------------- Scenario
 
 Scenario Scenario::Load(const fs::path& file, const std::vector<std::string>& set_overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string() + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return FromText(ss.str(), file.string(), file.parent_path().empty() ? fs::path(".") : file.parent_path(),
+  return FromText(ReadTextFile(file, "scenario file"), file.string(), file.parent_path().empty() ? fs::path(".") : file.parent_path(),
                   set_overrides);
 }
 

@@ -45,11 +45,25 @@ bool LooksLikePath(const std::string& s) {
   return s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".yaml");
 }
 
+namespace {
+
+/// A device (/dev/zero), FIFO or folder named as an input file is refused here, where the message
+/// is located at the key that names it (ReadTextFile refuses it too, later and without a location).
+void RequireRegularFile(const fs::path& p, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) {
+    throw Error("'" + p.string() + "' is not a regular file (a folder, device or FIFO); give a " + what + " on disk");
+  }
+}
+
+}  // namespace
+
 fs::path ResolveVehicleFile(const std::string& name_or_path, const fs::path& base_dir) {
   if (LooksLikePath(name_or_path)) {
     fs::path p(name_or_path);
     if (p.is_relative()) p = base_dir / p;
     if (!fs::exists(p)) throw Error("vehicle file '" + p.string() + "' does not exist");
+    RequireRegularFile(p, "vehicle file");
     return p;
   }
   for (const auto& d : DataSearchPath()) {
@@ -90,6 +104,7 @@ fs::path ResolveActuationFile(const std::string& name_or_path, const fs::path& b
     fs::path p(name_or_path);
     if (p.is_relative()) p = base_dir / p;
     if (!fs::exists(p)) throw Error("actuation file '" + p.string() + "' does not exist");
+    RequireRegularFile(p, "actuation file");
     return p;
   }
   std::string known;

@@ -14,6 +14,7 @@
 //
 // Tests marked "Regression:" guard defects that this file found and that were fixed in src/.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -489,6 +490,64 @@ TEST_F(CliTest, SetOnNestedKeyMakesTheScenarioInvalid) {
                     {"--set", "simulation.dt=-0.01"});
   ExpectRunRejected(kBase, {"--set controllers[0].kp=[1,2]", 0, "controllers[0].kp", {"expected a list of 6 numbers"}},
                     {"--set", "controllers[0].kp=[1,2]"});
+}
+
+// Hardening reproducers: malformed key paths and empty values are refused (exit 2, nothing written)
+// instead of an internal error, a silently ignored segment or a reset to the default.
+TEST_F(CliTest, MalformedSetKeyPathsAreRefused) {
+  const struct {
+    const char* set;
+    const char* hint;
+  } cases[] = {
+      {"controllers[99999999999999999999].kp=1", "is not a number from 0 to"},
+      {"controllers[-1].kp=1", "is not a number from 0 to"},
+      {"simulation..dt=0.5", "empty key between two '.'"},
+      {".seed=9", "the key path starts with '.'"},
+      {"seed.=9", "the key path ends with '.'"},
+      {"simulation]dt=1", "unbalanced ']'"},
+      {"[0].kp=1", "'[' must follow a key"},
+      {"controllers[0]kp=1", "expected '.' or '[' after ']'"},
+      {"simulation.dt=", "no value after '='"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.set);
+    ExpectRunRejected(kBase, {"", 0, "", {std::string("--set ") + c.set, c.hint}}, {"--set", c.set});
+  }
+}
+
+TEST_F(CliTest, OutAtTheRootOrEmptyOrTooLongIsRefused) {
+  const fs::path f = Write(kBase);
+  for (const std::string out : {"/", "//", "/.", ""}) {
+    SCOPED_TRACE("--out '" + out + "'");
+    for (const char* command : {"run", "compare"}) {
+      const CliResult r = RunCli({command, f.string(), "--out", out, "--no-plots", "-q"}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+      EXPECT_FALSE(r.timed_out) << r.Describe();
+      EXPECT_EQ(r.exit_code, 2) << r.Describe();
+      EXPECT_TRUE(Contains(r.err, "--out")) << r.Describe();
+    }
+  }
+  const std::string long_component(300, 'a');
+  const CliResult r = RunCli({"run", f.string(), "--out", (OutRoot() / long_component).string(), "--no-plots", "-q"});
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "is too long (300 bytes")) << r.Describe();
+  EXPECT_FALSE(fs::exists(OutRoot()));
+}
+
+TEST_F(CliTest, DevicesAndFifosAreNotReadAsInputFiles) {
+  // /dev/zero never ends and a FIFO blocks: both are refused before reading.
+  const CliResult show = RunCli({"show", "vehicle", "/dev/zero"}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+  EXPECT_FALSE(show.timed_out) << show.Describe();
+  EXPECT_EQ(show.exit_code, 2) << show.Describe();
+  EXPECT_TRUE(Contains(show.err, "'/dev/zero' is not a regular file")) << show.Describe();
+  const std::string on_zero = Edit(kBase, {{"vehicle: bluerov2_heavy\n", "vehicle: /dev/zero\n"}});
+  ExpectRunRejected(on_zero, {"<scenario>", LineOf(on_zero, "vehicle: /dev/zero"), "vehicle",
+                              {"'/dev/zero' is not a regular file"}});
+  const fs::path fifo = dir_ / "scenarios" / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const CliResult r = RunCli({"validate", fifo.string()}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+  EXPECT_FALSE(r.timed_out) << r.Describe();
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "not a regular file")) << r.Describe();
 }
 
 // Regression: a --set value has no lines; its errors used to read "--set simulation.dt=-0.01:1:1: ...".
