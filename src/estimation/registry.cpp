@@ -31,6 +31,30 @@ struct Registration<NonlinearDisturbanceObserverParams> {
   }
 };
 
+template <>
+struct Registration<PrescribedTimeDisturbanceObserverParams> {
+  static constexpr std::string_view kSummary =
+      "prescribed-time disturbance observer d_hat = (K0 + C0 mu(t)) M nu + xi, error in its set from T on "
+      "(Hong et al. 2024, Lemma 2)";
+  static constexpr std::string_view kDoc = "docs/observers.md";
+  static std::shared_ptr<const DisturbanceObserver> Build(const PrescribedTimeDisturbanceObserverParams& p,
+                                                          const ObserverBuildContext& ctx) {
+    return std::make_shared<PrescribedTimeDisturbanceObserver>(p, ctx.period, ctx.nominal);
+  }
+  static std::vector<ObserverExample> Examples() {
+    const PrescribedTimeDisturbanceObserverParams table;  // Tables 1-3 of the paper
+    PrescribedTimeDisturbanceObserverParams partial;      // the signed reading, roll and pitch off
+    partial.k0 << 5.0, 5.0, 10.0, 0.0, 0.0, 2.0;
+    partial.c0 << 1.0, 0.5, 2.0, 0.0, 0.0, 1.0;
+    partial.prescribed_time = 1.0;
+    partial.varpi = 0.5;
+    partial.gain_reading = PtdoGainReading::kSigned;
+    return {{"ptdo_bluerov2_table1", table, "bluerov2_heavy", 0.1},
+            {"ptdo_bluerov2_table1_10ms", table, "bluerov2_heavy", 0.01},
+            {"ptdo_remus100_signed_partial", partial, "remus100", 0.02}};
+  }
+};
+
 using Table = registry::RegistryTable<Registration, ObserverSpec>;
 static_assert(Table::kComplete,
               "an ObserverSpec alternative is not registered: add a Registration<> for it in src/estimation/registry.cpp");

@@ -12,6 +12,7 @@
 #include "uvtrack/common/registry.hpp"
 #include "uvtrack/estimation/nonlinear_disturbance_observer.hpp"
 #include "uvtrack/estimation/observer.hpp"
+#include "uvtrack/estimation/prescribed_time_disturbance_observer.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 
 namespace uvtrack::estimation {
@@ -29,7 +30,8 @@ struct UnregisteredObserverProbe {
 #endif
 
 /// Every registered observer type, as the struct its configuration is read into.
-using ObserverSpec = std::variant<NonlinearDisturbanceObserverParams UVTRACK_OBSERVER_PROBE_ALTERNATIVE>;
+using ObserverSpec = std::variant<NonlinearDisturbanceObserverParams,
+                                  PrescribedTimeDisturbanceObserverParams UVTRACK_OBSERVER_PROBE_ALTERNATIVE>;
 
 /// What an observer is built with besides its spec: the owning controller's sample period and
 /// nominal model of the vehicle.
