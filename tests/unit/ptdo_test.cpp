@@ -299,7 +299,7 @@ TEST(PrescribedTimeDisturbanceObserver, StepAfterTIsOutsideTheClaimAndDecaysAtTh
 
 // Eq. (56) of the paper, the 5-DOF (u, v, w, q, r) disturbances mapped to (surge, sway, heave,
 // roll = 0, pitch, yaw). D1 "ocean current": constant; D2 "ocean wave": 1.5 cos t, 0.5 cos 2t,
-// cos t, 1.3 cos t, 0.2 cos t. Printed in m/s; applied in the two ways docs/observers.md §3.6
+// cos t, 1.3 cos t, 0.2 cos t. Printed in m/s; applied in the two ways docs/observers.md §3.1 (R7)
 // gives: as generalized forces (N, N m; eq. (8) adds d to the force equations) and as
 // accelerations scaled by the inertia, d = M a.
 Vector6 D1() {
