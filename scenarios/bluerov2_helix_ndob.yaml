@@ -1,4 +1,4 @@
-# Disturbance-observer-based compensation (docs/observers.md §3): the conditions of
+# Disturbance-observer-based compensation (docs/observers.md §4): the conditions of
 # scenarios/default.yaml (BlueROV2 Heavy, 8 thrusters, helix, 0.2 m/s current, hydrodynamics
 # perturbed +-10 % against the nominal model) with constant and sinusoidal disturbance forces
 # added; computed torque without and with the nonlinear disturbance observer (Chen et al. 2000).

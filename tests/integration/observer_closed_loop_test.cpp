@@ -1,4 +1,4 @@
-// Disturbance observers in the loop (docs/observers.md §3): computed torque with and without the
+// Disturbance observers in the loop (docs/observers.md §4): computed torque with and without the
 // nonlinear disturbance observer, read from the scenario format, on a BlueROV2 Heavy with a
 // constant and a sinusoidal disturbance force. Exact nominal model, no current: the lumped
 // disturbance the observer sees is the environment's tau_d alone.

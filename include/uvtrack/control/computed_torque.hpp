@@ -12,7 +12,7 @@
 //
 // With a disturbance observer (estimation/registry.hpp) the law subtracts its estimate:
 //   tau = M_hat a + BiasForce - d_hat
-// on the actuated DOFs (disturbance-observer-based compensation; docs/observers.md §3).
+// on the actuated DOFs (disturbance-observer-based compensation; docs/observers.md §4).
 #pragma once
 
 #include <memory>
