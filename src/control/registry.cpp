@@ -240,6 +240,30 @@ struct Registration<OpenLoopParams> {
   }
 };
 
+template <>
+struct Registration<StateTransformMpcParams> {
+  static constexpr std::string_view kSummary =
+      "state-transform MPC guidance (3-DOF diving / 5-DOF searching, dense QP) + sliding-mode velocity loop "
+      "with an optional disturbance observer (Hong et al. 2024)";
+  static constexpr std::string_view kDoc = "docs/controllers/state_transform_mpc.md";
+  static constexpr bool kUsesNominal = true;
+  static std::shared_ptr<const Controller> Build(const StateTransformMpcParams& p, const ControllerBuildContext& ctx) {
+    return MakeStateTransformMpc(p, ctx.control, RequireNominal(ctx, p.kType));
+  }
+  static std::vector<ControllerExample> Examples() {
+    constexpr DofMask kFiveDof{0b110111u};  // u, v, w, q, r: the paper's generalized forces
+    StateTransformMpcParams paper;  // Tables 1-3, diving to 5 m
+    paper.guidance.target_depth = 5.0;
+    StateTransformMpcParams mpc_smc = paper;  // the paper's "MPC-SMC" baseline
+    mpc_smc.guidance.transform = false;
+    StateTransformMpcParams with_observer = paper;
+    with_observer.velocity.disturbance_observer = estimation::PrescribedTimeDisturbanceObserverParams{};
+    return {{"state_transform_mpc", paper, "remus100_prestero", kFiveDof, 0.02},
+            {"mpc_smc_five_dof", mpc_smc, "remus100_prestero", kFiveDof, 0.02},
+            {"state_transform_mpc_ptdo", with_observer, "remus100_prestero", kFiveDof, 0.02}};
+  }
+};
+
 // ---------------------------------------------------------------- the checks over the list
 
 using Table = registry::RegistryTable<Registration, ControllerSpec>;

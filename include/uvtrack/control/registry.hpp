@@ -23,6 +23,7 @@
 #include "uvtrack/control/open_loop.hpp"
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/control/se3_adaptive.hpp"
+#include "uvtrack/control/state_transform_mpc.hpp"
 #include "uvtrack/control/ntsmc_backstepping.hpp"
 #include "uvtrack/control/saturated_adaptive_backstepping.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
@@ -45,7 +46,8 @@ struct UnregisteredProbeParams {
 /// Every registered controller type, as the struct its configuration is read into.
 using ControllerSpec =
     std::variant<PidParams, ComputedTorqueParams, TorpedoAutopilotParams, NtsmcBacksteppingParams, SaturatedAdaptiveBacksteppingSpec,
-                 Se3PdParams, Se3MbcParams, Se3AmbcSpec, OpenLoopParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
+                 Se3PdParams, Se3MbcParams, Se3AmbcSpec, OpenLoopParams,
+                 StateTransformMpcParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
 
 /// What a controller is built with besides its spec.
 struct ControllerBuildContext {
