@@ -14,6 +14,11 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+# The reference QP solvers of optim/ (qp_baselines.hpp): NLopt's SLSQP and Ipopt, both private to
+# the library; cmake/uvtrackConfig.cmake.in finds them again for the static library's users.
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(UVTRACK_IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # Warnings travel through an INTERFACE target, not global flags.
 add_library(uvtrack_warnings INTERFACE)
@@ -27,7 +32,8 @@ set_target_properties(uvtrack PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAM
 target_include_directories(uvtrack
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(uvtrack PUBLIC Eigen3::Eigen PRIVATE yaml-cpp $<BUILD_INTERFACE:uvtrack_warnings>)
+target_link_libraries(uvtrack PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp NLopt::nlopt PkgConfig::UVTRACK_IPOPT $<BUILD_INTERFACE:uvtrack_warnings>)
 # Where the shipped vehicle and scenario files live (build tree); the installed
 # location is used as a fallback when the build tree is gone.
 target_compile_definitions(uvtrack PRIVATE

@@ -6,6 +6,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  libnlopt-dev coinor-libipopt-dev
   gnuplot-nox
 )
 missing=()
