@@ -68,8 +68,15 @@ mpc::MpcProblemBuilder BuilderOf(const mpc::MpcGuidanceParams& p, const char* ke
 /// Shifts a plan by one step (drops Δv(k|k-1), appends zero): the fallback of a failed solve.
 void ShiftPlan(Eigen::VectorXd* plan, int nv) {
   const Eigen::Index n = plan->size();
-  if (n > nv) plan->head(n - nv) = plan->tail(n - nv).eval();
+  for (Eigen::Index i = 0; i + nv < n; ++i) (*plan)[i] = (*plan)[i + nv];  // in place, no temporary
   plan->tail(nv).setZero();
+}
+
+/// 1/2 x'Hx + g'x without a temporary vector (QpProblem::Cost allocates one).
+double QuadraticCost(const optim::QpProblem& qp, const Eigen::VectorXd& x) {
+  double c = 0.0;
+  for (Eigen::Index j = 0; j < x.size(); ++j) c += (0.5 * qp.H.col(j).dot(x) + qp.g[j]) * x[j];
+  return c;
 }
 
 }  // namespace
@@ -173,7 +180,7 @@ void StateTransformMpcGuidance::Compute(const ControlInput& in, ControllerState*
       st.status = st.info.status == optim::QpStatus::kPrimalInfeasible ? ControlStatus::kInfeasible
                                                                         : ControlStatus::kFallback;
     }
-    st.cost = w.qp.Cost(w.plan) + w.builder.cost_constant();
+    st.cost = QuadraticCost(w.qp, w.plan) + w.builder.cost_constant();
     st.v_d = w.builder.DesiredVelocity(st.v_prev, w.plan);  // eqs. (26)-(27)
     st.v_prev = st.v_d;
   }

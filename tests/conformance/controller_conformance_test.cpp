@@ -191,9 +191,14 @@ struct Input {
   double t = 0.0;
   MeasuredState x;
   reference::ReferenceSample ref;
+  /// The reference at t + l * spacing, l = 1..samples, for a controller that asks for a preview
+  /// (Controller::preview()): the sample's pose moved on at its velocity (prepared up front, so
+  /// that the allocation test does not count it).
+  std::vector<reference::ReferenceSample> preview;
+  ControlInput AsControlInput() const { return {t, &x, &ref, preview}; }
 };
 
-std::vector<Input> RandomInputs(std::uint64_t seed, int n, double period) {
+std::vector<Input> RandomInputs(std::uint64_t seed, int n, double period, PreviewRequest preview = {}) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(-20.0, 20.0), vel(-2.0, 2.0), rate(-1.0, 1.0), acc(-1.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -227,6 +232,14 @@ std::vector<Input> RandomInputs(std::uint64_t seed, int n, double period) {
     v[3].x.R_NB = math::RotationFromEuler(v[3].x.rpy);
     v[3].x.q_NB = math::QuaternionFromEuler(v[3].x.rpy);
   }
+  for (Input& in : v) {
+    for (int l = 1; l <= preview.samples; ++l) {
+      reference::ReferenceSample r = in.ref;
+      r.eta += l * preview.spacing * in.ref.eta_dot;
+      reference::CompleteSample(&r);
+      in.preview.push_back(r);
+    }
+  }
   return v;
 }
 
@@ -243,8 +256,7 @@ std::vector<Output> RunSequence(const Controller& c, ControllerState* s, const s
     ControlOutput out;
     out.tau = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
     out.telemetry = std::span<double>(outs[k].tel);
-    const ControlInput in{inputs[k].t, &inputs[k].x, &inputs[k].ref, {}};
-    c.Compute(in, s, &out);
+    c.Compute(inputs[k].AsControlInput(), s, &out);
     outs[k].tau = out.tau;
   }
   return outs;
@@ -273,7 +285,7 @@ TEST_P(ControllerConformance, NamesAreUniqueAndNonEmpty) {
 
 TEST_P(ControllerConformance, FiniteOutputAndTelemetryFullyWritten) {
   const Case& cs = GetParam();
-  const auto inputs = RandomInputs(11, 400, cs.ctx.period);
+  const auto inputs = RandomInputs(11, 400, cs.ctx.period, cs.controller->preview());
   auto s = cs.controller->CreateState();
   const auto outs = RunSequence(*cs.controller, s.get(), inputs);
   for (std::size_t k = 0; k < outs.size(); ++k) {
@@ -287,7 +299,7 @@ TEST_P(ControllerConformance, FiniteOutputAndTelemetryFullyWritten) {
 
 TEST_P(ControllerConformance, ZeroOnUnactuatedDofs) {
   const Case& cs = GetParam();
-  const auto inputs = RandomInputs(12, 200, cs.ctx.period);
+  const auto inputs = RandomInputs(12, 200, cs.ctx.period, cs.controller->preview());
   auto s = cs.controller->CreateState();
   const auto outs = RunSequence(*cs.controller, s.get(), inputs);
   bool some_nonzero = false;
@@ -305,7 +317,7 @@ TEST_P(ControllerConformance, ZeroOnUnactuatedDofs) {
 
 TEST_P(ControllerConformance, Deterministic) {
   const Case& cs = GetParam();
-  const auto inputs = RandomInputs(13, 300, cs.ctx.period);
+  const auto inputs = RandomInputs(13, 300, cs.ctx.period, cs.controller->preview());
   auto s1 = cs.controller->CreateState();
   auto s2 = cs.controller->CreateState();
   ExpectBitwiseEqual(RunSequence(*cs.controller, s1.get(), inputs), RunSequence(*cs.controller, s2.get(), inputs));
@@ -314,7 +326,7 @@ TEST_P(ControllerConformance, Deterministic) {
 TEST_P(ControllerConformance, FreshStateReproducesSequence) {
   const Case& cs = GetParam();
   // A slowly varying input sequence (so integrators accumulate), then unrelated inputs.
-  auto seq = RandomInputs(14, 1, cs.ctx.period);
+  auto seq = RandomInputs(14, 1, cs.ctx.period, cs.controller->preview());
   for (int k = 1; k < 300; ++k) {
     Input in = seq.back();
     in.t += cs.ctx.period;
@@ -323,7 +335,7 @@ TEST_P(ControllerConformance, FreshStateReproducesSequence) {
     reference::CompleteSample(&in.ref);
     seq.push_back(in);
   }
-  const auto other = RandomInputs(15, 100, cs.ctx.period);
+  const auto other = RandomInputs(15, 100, cs.ctx.period, cs.controller->preview());
   auto s = cs.controller->CreateState();
   const auto first = RunSequence(*cs.controller, s.get(), seq);
   RunSequence(*cs.controller, s.get(), other);  // dirty the old state
@@ -333,7 +345,7 @@ TEST_P(ControllerConformance, FreshStateReproducesSequence) {
 
 TEST_P(ControllerConformance, ComputeDoesNotAllocate) {
   const Case& cs = GetParam();
-  const auto inputs = RandomInputs(16, 200, cs.ctx.period);
+  const auto inputs = RandomInputs(16, 200, cs.ctx.period, cs.controller->preview());
   auto s = cs.controller->CreateState();
   std::vector<double> tel(cs.controller->telemetry_names().size());
   ControlOutput out;
@@ -342,8 +354,7 @@ TEST_P(ControllerConformance, ComputeDoesNotAllocate) {
   {
     testing::AllocationGuard guard;
     for (const auto& in : inputs) {
-      const ControlInput ci{in.t, &in.x, &in.ref, {}};
-      cs.controller->Compute(ci, s.get(), &out);
+      cs.controller->Compute(in.AsControlInput(), s.get(), &out);
     }
     allocations = guard.count();
   }

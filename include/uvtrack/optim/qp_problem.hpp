@@ -34,7 +34,7 @@ struct QpProblem {
   Eigen::Index num_variables() const { return g.size(); }
   Eigen::Index num_equalities() const { return b_eq.size(); }
   Eigen::Index num_inequalities() const { return b_in.size(); }
-  /// The cost 1/2 x' H x + g' x.
+  /// The cost 1/2 x' H x + g' x (allocates a temporary: not for a control step).
   double Cost(const Eigen::VectorXd& x) const { return 0.5 * x.dot(H * x) + g.dot(x); }
 };
 

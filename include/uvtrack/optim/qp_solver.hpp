@@ -66,6 +66,17 @@ struct QpSettings {
   /// unchanged (docs/qp_solver.md §3). false: every solve starts from the unconstrained minimum.
   bool warm_start = true;
 
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("max_iterations", &max_iterations);
+    a->Visit("time_limit", &time_limit);
+    a->Visit("primal_tolerance", &primal_tolerance);
+    a->Visit("dual_tolerance", &dual_tolerance);
+    a->Visit("linear_dependence_tolerance", &linear_dependence_tolerance);
+    a->Visit("cholesky_pivot_tolerance", &cholesky_pivot_tolerance);
+    a->Visit("warm_start", &warm_start);
+  }
+
   void Validate() const;
 };
 
