@@ -45,7 +45,8 @@ std::string_view ToString(QpStatus status);
 /// Settings of ActiveSetQpSolver (docs/qp_solver.md §4). Validate() throws Error::ForKey.
 struct QpSettings {
   /// Limit on working-set changes (each constraint added or dropped is one iteration, including
-  /// the drops of the warm-start phase). > 0.
+  /// the drops of the warm-start phase; putting the equalities and the warm rows into the initial
+  /// working set is not counted). > 0.
   int max_iterations = 1000;
   /// Wall-clock limit of one Solve in seconds; 0 = none. Checked once per iteration. >= 0.
   double time_limit = 0.0;
