@@ -5,7 +5,7 @@
 //                                   (control::ControllerExamples(): the configuration, the vehicle
 //                                   and its default actuation), on the inputs of its vehicle:
 //       bluerov2_heavy  the helix of scenarios/default.yaml (heading from velocity)
-//       remus100        a straight line at 1.5 m/s and 10 m depth
+//       remus100, remus100_prestero  a straight line at 1.5 m/s and 10 m depth
 //       seed3_auv       the seed-003 spiral (eq. 34)
 //       seed4_auv       a 5 m/s helix on a 200 m radius
 //       jhu_rov         RefTraj1 (seed 000 Table I)
@@ -35,6 +35,7 @@ constexpr int kSamples = 256;
 struct Input {
   control::MeasuredState x;
   reference::ReferenceSample ref;
+  std::vector<reference::ReferenceSample> preview;  ///< the reference at t + l h, when the controller asks
   double t = 0.0;
 };
 
@@ -59,13 +60,16 @@ std::shared_ptr<const reference::ReferenceGenerator> TorpedoLine() {
 }
 
 /// kSamples (measurement, reference) pairs over [0, duration] with small deterministic offsets.
-std::vector<Input> TrackingInputs(const reference::ReferenceGenerator& gen, double duration) {
+std::vector<Input> TrackingInputs(const reference::ReferenceGenerator& gen, double duration,
+                                  control::PreviewRequest preview = {}) {
   std::vector<Input> in(kSamples);
   const reference::ReferenceState rs = gen.CreateState();
   for (int k = 0; k < kSamples; ++k) {
     Input& s = in[static_cast<std::size_t>(k)];
     s.t = duration * k / kSamples;
     gen.Sample(s.t, rs, &s.ref);
+    s.preview.resize(static_cast<std::size_t>(preview.samples));
+    for (int l = 0; l < preview.samples; ++l) gen.Sample(s.t + (l + 1) * preview.spacing, rs, &s.preview[l]);
     const double a = 0.37 * k;  // pseudo-random phase
     Vector3 dp(0.05 * std::sin(a), 0.04 * std::cos(1.3 * a), 0.03 * std::sin(0.7 * a));
     Vector3 drpy(0.02 * std::cos(a), 0.015 * std::sin(1.1 * a), 0.04 * std::sin(0.9 * a));
@@ -88,7 +92,7 @@ void RunCompute(benchmark::State& state, const control::Controller& ctrl, const 
   std::size_t k = 0;
   for (auto _ : state) {
     const Input& s = inputs[k];
-    const control::ControlInput in{s.t, &s.x, &s.ref, {}};
+    const control::ControlInput in{s.t, &s.x, &s.ref, s.preview};
     ctrl.Compute(in, cs.get(), &out);
     benchmark::DoNotOptimize(out.tau.data());
     benchmark::ClobberMemory();
@@ -132,12 +136,12 @@ std::shared_ptr<const reference::ReferenceGenerator> RefTraj1() {
 }
 
 /// The tracking inputs of an example's vehicle (see the table at the top).
-std::vector<Input> InputsFor(const std::string& vehicle) {
-  if (vehicle == "remus100") return TrackingInputs(*TorpedoLine(), 200.0);
-  if (vehicle == "seed3_auv") return TrackingInputs(*Seed3Spiral(), 150.0);
-  if (vehicle == "seed4_auv") return TrackingInputs(*Seed4Helix(), 600.0);
-  if (vehicle == "jhu_rov") return TrackingInputs(*RefTraj1(), 600.0);
-  return TrackingInputs(*DefaultHelix(), 200.0);
+std::vector<Input> InputsFor(const std::string& vehicle, control::PreviewRequest preview) {
+  if (vehicle == "remus100" || vehicle == "remus100_prestero") return TrackingInputs(*TorpedoLine(), 200.0, preview);
+  if (vehicle == "seed3_auv") return TrackingInputs(*Seed3Spiral(), 150.0, preview);
+  if (vehicle == "seed4_auv") return TrackingInputs(*Seed4Helix(), 600.0, preview);
+  if (vehicle == "jhu_rov") return TrackingInputs(*RefTraj1(), 600.0, preview);
+  return TrackingInputs(*DefaultHelix(), 200.0, preview);
 }
 
 /// One benchmark per example of every registered controller type (control/registry.hpp).
@@ -155,7 +159,7 @@ const bool kControllersRegistered = [] {
       }
       b.nominal = v.params;
       const auto ctrl = control::BuildController(e.spec, b);
-      RunCompute(state, *ctrl, InputsFor(e.vehicle));
+      RunCompute(state, *ctrl, InputsFor(e.vehicle, ctrl->preview()));
     });
   }
   return true;

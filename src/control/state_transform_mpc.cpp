@@ -65,6 +65,16 @@ mpc::MpcProblemBuilder BuilderOf(const mpc::MpcGuidanceParams& p, const char* ke
   }
 }
 
+/// The active-set solver's settings, validated with their key under `qp.`.
+const optim::QpSettings& CheckedQpSettings(const optim::QpSettings& s) {
+  try {
+    s.Validate();
+  } catch (const Error& e) {
+    throw Error::ForKey(e.key().empty() ? std::string("qp") : "qp." + e.key(), e.message());
+  }
+  return s;
+}
+
 /// Shifts a plan by one step (drops Δv(k|k-1), appends zero): the fallback of a failed solve.
 void ShiftPlan(Eigen::VectorXd* plan, int nv) {
   const Eigen::Index n = plan->size();
@@ -85,7 +95,8 @@ StateTransformMpcGuidance::StateTransformMpcGuidance(StateTransformMpcGuidancePa
     : p_(std::move(p)),
       searching_builder_(BuilderOf(p_.searching, "searching", mpc::MpcModel::kFiveDof)),
       diving_builder_(BuilderOf(p_.diving, "diving", mpc::MpcModel::kThreeDof)),
-      searching_solver_(searching_builder_.num_variables(), 0, searching_builder_.num_inequalities(), p_.qp),
+      searching_solver_(searching_builder_.num_variables(), 0, searching_builder_.num_inequalities(),
+                        CheckedQpSettings(p_.qp)),
       diving_solver_(diving_builder_.num_variables(), 0, diving_builder_.num_inequalities(), p_.qp) {
   if (p_.diving.sample_time != p_.searching.sample_time) {
     throw Error::ForKey("diving.sample_time", "must equal searching.sample_time (one MPC sample period, Table 1)");
@@ -106,11 +117,6 @@ StateTransformMpcGuidance::StateTransformMpcGuidance(StateTransformMpcGuidancePa
   if (p_.transform && !(p_.target_depth > 0.0 && std::isfinite(p_.target_depth))) {
     throw Error::ForKey("target_depth",
                         "the depth the diving stage descends to (NED z, m) must be > 0 with transform: true");
-  }
-  try {
-    p_.qp.Validate();
-  } catch (const Error& e) {
-    throw Error::ForKey(e.key().empty() ? std::string("qp") : "qp." + e.key(), e.message());
   }
   preview_ = {std::max(p_.searching.horizon, p_.transform ? p_.diving.horizon : 0), p_.searching.sample_time};
   names_ = {"stage", "solved", "qp_status", "qp_iterations", "qp_active", "cost", "fallback", "pitch_guard"};
