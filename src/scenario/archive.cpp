@@ -313,7 +313,18 @@ YAML::Node YamlWriter::ToNode(const Matrix3Spec& v) {
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file_label) {
   try {
-    return YAML::Load(text);
+    // Every document is parsed: a second one ('---') would otherwise be ignored without a word.
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      std::ostringstream os;
+      os << file_label;
+      const YAML::Mark m = docs[1].Mark();
+      if (!m.is_null()) os << ":" << m.line + 1 << ":" << m.column + 1;
+      os << ": a second YAML document ('---') in the file; a file holds one scenario, vehicle or "
+            "actuation: remove the second document or move it to its own file";
+      throw Error::Located(os.str());
+    }
+    return docs.empty() ? YAML::Node() : docs.front();
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << file_label;

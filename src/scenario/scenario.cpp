@@ -12,6 +12,7 @@
 #include "scenario/scenario_config.hpp"
 #include "scenario/vehicle_config.hpp"
 #include "scenario/vehicle_loading.hpp"
+#include "uvtrack/common/format.hpp"
 #include "uvtrack/common/text_file.hpp"
 #include "uvtrack/model/vehicle_model.hpp"
 
@@ -93,15 +94,23 @@ void MakeVehiclePathsAbsolute(ScenarioConfig* cfg, const fs::path& base_dir) {
 /// control_period) and checks the simulation section and the metric window.
 void ResolveAndValidateSimulation(sim::SimulationConfig* s, const MetricWindow& mw, const SourceMap& map) {
   if (!(s->dt > 0.0) || !std::isfinite(s->dt)) map.Fail("simulation.dt", "the plant step dt must be > 0 s (e.g. 0.01)");
-  if (!(s->duration > 0.0) || !std::isfinite(s->duration)) map.Fail("simulation.duration", "duration must be > 0 s");
+  if (!std::isfinite(s->duration)) map.Fail("simulation.duration", "duration must be a finite number of seconds");
+  if (!(s->duration > 0.0)) map.Fail("simulation.duration", "duration must be > 0 s");
+  if (s->duration < s->dt) {
+    map.Fail("simulation.duration", "the run is shorter than one plant step dt = " + FormatNumber(s->dt, 6) +
+                                        " s; make the duration at least dt");
+  }
   if (s->duration / s->dt > 5e8) map.Fail("simulation.duration", "more than 5e8 steps; increase dt or shorten the run");
   if (s->control_period == 0.0) s->control_period = s->dt;
   if (s->log_period == 0.0) s->log_period = s->control_period;
   auto multiple = [&](double v, const char* key) {
+    const std::string path = std::string("simulation.") + key;
+    if (!std::isfinite(v) || v > s->duration) {
+      map.Fail(path, "must not exceed the run's duration = " + FormatNumber(s->duration, 6) + " s");
+    }
     const double r = v / s->dt;
     if (!(v > 0.0) || std::abs(r - std::round(r)) > 1e-6 * std::max(1.0, r) || std::round(r) < 1) {
-      map.Fail(std::string("simulation.") + key,
-               "must be a positive integer multiple of dt = " + std::to_string(s->dt) + " s");
+      map.Fail(path, "must be a positive integer multiple of dt = " + FormatNumber(s->dt, 6) + " s");
     }
   };
   multiple(s->control_period, "control_period");
@@ -115,6 +124,16 @@ void ResolveAndValidateSimulation(sim::SimulationConfig* s, const MetricWindow& 
   }
   if (mw.t_to && !(*mw.t_to > mw.t_from.value_or(0.0))) {
     map.Fail("metrics.t_to", "t_to must be later than t_from (or 0 when t_from is absent)");
+  }
+  if (mw.t_to) {
+    // The window must hold at least one logged sample (at k * log_period).
+    const double from = mw.t_from.value_or(0.0);
+    const double first = std::ceil(from / s->log_period - 1e-9) * s->log_period;
+    if (first > std::min(*mw.t_to, s->duration) + 1e-9 * s->log_period) {
+      map.Fail("metrics.t_to", "the metric window [" + FormatNumber(from, 6) + ", " + FormatNumber(*mw.t_to, 6) +
+                                   "] s holds no logged sample (the log has one every log_period = " +
+                                   FormatNumber(s->log_period, 6) + " s); widen the window");
+    }
   }
   if (!(mw.settling_band > 0.0) || !std::isfinite(mw.settling_band)) {
     map.Fail("metrics.settling_band", "the settling band must be > 0 m (e.g. 0.1)");
@@ -355,6 +374,13 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   }
   impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant),
                                                     impl->actuation, impl->environment);
+  for (const auto& [v, key] : {std::pair<const double*, const char*>{s.initial_state.p_N.data(), "position"},
+                               {s.initial_state.rpy.data(), "attitude"}}) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(v[i])) map.Fail(std::string("initial_state.") + key, "must be finite");
+    }
+  }
+  if (!s.initial_state.nu.allFinite()) map.Fail("initial_state.velocity", "must be finite");
   if (std::abs(s.initial_state.rpy[1]) >= 1.5707963267948966) {
     map.Fail("initial_state.attitude", "initial pitch must be inside (-pi/2, pi/2)");
   }

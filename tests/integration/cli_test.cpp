@@ -476,6 +476,43 @@ TEST_F(CliTest, MetricWindowIsValidatedAtLoad) {
   }
 }
 
+// Hardening reproducers (issue 14 items 6-9): accepted by validate, then wrong or refused later
+// without a location. Each is now refused by validate and run alike, at its key and line.
+TEST_F(CliTest, SimulationSettingsThatRunWouldRejectAreRefusedByValidate) {
+  struct Case {
+    std::string from, to, marker, key, hint;
+  };
+  // kBase: dt 0.01, control_period 0.02, duration 3.0 (the window must hold a log sample: 0.02 s).
+  const std::vector<Case> cases = {
+      {"  dt: 0.01\n", "  dt: 10\n", "  duration: 3.0", "simulation.duration", "shorter than one plant step"},
+      {"  duration: 3.0\n", "  duration: 3.0\n  log_period: 4\n", "  log_period: 4", "simulation.log_period",
+       "must not exceed the run's duration"},
+      {"  control_period: 0.02\n", "  control_period: 1e17\n", "  control_period: 1e17",
+       "simulation.control_period", "must not exceed the run's duration = 3 s"},
+      {"  control_period: 0.02\n", "  control_period: .inf\n", "  control_period: .inf",
+       "simulation.control_period", "must not exceed"},
+      {"  duration: 3.0\n", "  duration: .inf\n", "  duration: .inf", "simulation.duration", "must be a finite"},
+      {"seed: 3\n", "seed: 3\nmetrics: {t_from: 1.001, t_to: 1.009}\n", "metrics: {t_from", "metrics.t_to",
+       "holds no logged sample"},
+      {"seed: 3\n", "seed: 3\ninitial_state: {position: [0, .inf, 0]}\n", "initial_state: {position",
+       "initial_state.position", "must be finite"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.key + " <- " + c.to);
+    const std::string text = Edit(kBase, {{c.from, c.to}});
+    const fs::path f = Write(text);
+    const Expected e{f.string(), LineOf(text, c.marker), c.key, {c.hint}};
+    ExpectBadInput(Run(f), e, OutRoot());
+    ExpectBadInput(RunCli({"validate", f.string(), "-q"}), e, OutRoot());
+  }
+}
+
+TEST_F(CliTest, ASecondYamlDocumentIsRefused) {
+  const std::string text = kBase + "---\nname: other\n";
+  const fs::path f = Write(text);
+  ExpectBadInput(Run(f), {f.string(), LineOf(text, "name: other"), "", {"a second YAML document"}}, OutRoot());
+}
+
 // =============================================================================================
 // Bad input: the command line
 // =============================================================================================
