@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/common/format.hpp"
 #include "uvtrack/optim/qp_baselines.hpp"
 
 namespace uvtrack::control {
@@ -109,7 +110,7 @@ StateTransformMpcGuidance::StateTransformMpcGuidance(StateTransformMpcGuidancePa
   if (samples_per_solve_ < 1 || std::abs(ratio - samples_per_solve_) > 1e-6 * ratio) {
     throw Error::ForKey("searching.sample_time",
                         "the MPC sample time must be a positive integer multiple of the control period (" +
-                            std::to_string(control_period) + " s)");
+                            FormatNumber(control_period, 6) + " s)");
   }
   if (!(p_.transform_k > 0.0 && p_.transform_k <= 1.0)) {
     throw Error::ForKey("transform_k", "K of eq. (22) must be in (0, 1] (the paper: 0.9)");
