@@ -33,14 +33,7 @@ ComputedTorqueController::ComputedTorqueController(ComputedTorqueParams p, Contr
       }
     }
   }
-  if (p_.disturbance_observer) {
-    try {
-      observer_ = estimation::BuildObserver(*p_.disturbance_observer, {ctx_.period, model_.params()});
-    } catch (const Error& e) {
-      const std::string key = e.key().empty() ? "disturbance_observer" : "disturbance_observer." + e.key();
-      throw Error::ForKey(key, e.message());
-    }
-  }
+  observer_ = estimation::BuildControllerObserver(p_.disturbance_observer, {ctx_.period, model_.params()});
   for (int i = 0; i < 6; ++i) names_.push_back("e." + std::string(kDofNames[i]));
   for (int i = 0; i < 6; ++i) names_.push_back("ev." + std::string(kDofNames[i]));
   if (observer_) {

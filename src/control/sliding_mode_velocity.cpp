@@ -36,14 +36,7 @@ SlidingModeVelocityLoop::SlidingModeVelocityLoop(SlidingModeVelocityParams p, Co
     blocks::RequireOpenInterval(p_.r[i], 0.0, 1.0, kWho, "r." + std::string(kDofNames[i]),
                                 "the exponent r of eqs. (35) and (38) is in (0, 1)");
   }
-  if (p_.disturbance_observer) {
-    try {
-      observer_ = estimation::BuildObserver(*p_.disturbance_observer, {ctx_.period, model_.params()});
-    } catch (const Error& e) {
-      const std::string key = e.key().empty() ? "disturbance_observer" : "disturbance_observer." + e.key();
-      throw Error::ForKey(key, e.message());
-    }
-  }
+  observer_ = estimation::BuildControllerObserver(p_.disturbance_observer, {ctx_.period, model_.params()});
   for (const char* prefix : {"ev.", "s."}) {
     for (int i = 0; i < 6; ++i) names_.push_back(prefix + std::string(kDofNames[i]));
   }

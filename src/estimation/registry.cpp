@@ -76,6 +76,16 @@ std::shared_ptr<const DisturbanceObserver> BuildObserver(const ObserverSpec& spe
       spec);
 }
 
+std::shared_ptr<const DisturbanceObserver> BuildControllerObserver(const std::optional<ObserverSpec>& spec,
+                                                                   const ObserverBuildContext& ctx) {
+  if (!spec) return nullptr;
+  try {
+    return BuildObserver(*spec, ctx);
+  } catch (const Error& e) {
+    throw Error::ForKey(e.key().empty() ? "disturbance_observer" : "disturbance_observer." + e.key(), e.message());
+  }
+}
+
 std::vector<ObserverExample> ObserverExamples() { return Table::Examples<ObserverExample>(); }
 
 }  // namespace uvtrack::estimation

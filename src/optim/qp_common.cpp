@@ -26,26 +26,15 @@ std::string_view ToString(QpStatus status) {
 }
 
 void QpSettings::Validate() const {
-  if (max_iterations <= 0) {
-    throw Error::ForKey("max_iterations", "must be > 0 (got " + std::to_string(max_iterations) + ")");
-  }
-  if (!(std::isfinite(time_limit) && time_limit >= 0.0)) {
-    throw Error::ForKey("time_limit", "must be finite and >= 0 s, 0 = none (got " + FormatNumber(time_limit, 6) + ")");
-  }
-  if (!(std::isfinite(primal_tolerance) && primal_tolerance > 0.0)) {
-    throw Error::ForKey("primal_tolerance", "must be finite and > 0 (got " + FormatNumber(primal_tolerance, 6) + ")");
-  }
-  if (!(std::isfinite(dual_tolerance) && dual_tolerance > 0.0)) {
-    throw Error::ForKey("dual_tolerance", "must be finite and > 0 (got " + FormatNumber(dual_tolerance, 6) + ")");
-  }
+  internal::RequireCountPositive("max_iterations", max_iterations);
+  internal::RequireTimeLimit(time_limit);
+  internal::RequireFinitePositive("primal_tolerance", primal_tolerance);
+  internal::RequireFinitePositive("dual_tolerance", dual_tolerance);
   if (!(linear_dependence_tolerance > 0.0 && linear_dependence_tolerance < 1.0)) {
     throw Error::ForKey("linear_dependence_tolerance",
                         "must be in (0, 1) (got " + FormatNumber(linear_dependence_tolerance, 6) + ")");
   }
-  if (!(cholesky_pivot_tolerance >= 0.0 && cholesky_pivot_tolerance < 1.0)) {
-    throw Error::ForKey("cholesky_pivot_tolerance",
-                        "must be in [0, 1) (got " + FormatNumber(cholesky_pivot_tolerance, 6) + ")");
-  }
+  internal::RequirePivotTolerance(cholesky_pivot_tolerance);
 }
 
 void EvaluateKkt(const QpProblem& p, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda_eq,
@@ -162,6 +151,37 @@ void ValidateProblem(const QpProblem& p, const char* who) {
     throw Error(msg);
   }
   ValidateProblem(p, p.num_variables(), p.num_equalities(), p.num_inequalities(), who);
+}
+
+void ValidateBaselineCall(const QpProblem& p, const Eigen::VectorXd* x0, const Eigen::VectorXd* x, const char* who) {
+  ValidateProblem(p, who);
+  if (x == nullptr) throw Error(std::string(who).append(": null x"));
+  if (x0 != nullptr && x0->size() != p.num_variables()) {
+    throw Error(std::string(who).append(": x0 has ").append(std::to_string(x0->size()))
+                    .append(" entries, expected n = ").append(std::to_string(p.num_variables())));
+  }
+}
+
+void RequireCountPositive(const char* key, int v) {
+  if (v <= 0) throw Error::ForKey(key, "must be > 0 (got " + std::to_string(v) + ")");
+}
+void RequireFinitePositive(const char* key, double v) {
+  if (!(std::isfinite(v) && v > 0.0)) throw Error::ForKey(key, "must be finite and > 0 (got " + FormatNumber(v, 6) + ")");
+}
+void RequireFiniteNonNegative(const char* key, double v) {
+  if (!(std::isfinite(v) && v >= 0.0)) {
+    throw Error::ForKey(key, "must be finite and >= 0 (got " + FormatNumber(v, 6) + ")");
+  }
+}
+void RequireTimeLimit(double time_limit) {
+  if (!(std::isfinite(time_limit) && time_limit >= 0.0)) {
+    throw Error::ForKey("time_limit", "must be finite and >= 0 s, 0 = none (got " + FormatNumber(time_limit, 6) + ")");
+  }
+}
+void RequirePivotTolerance(double v) {
+  if (!(v >= 0.0 && v < 1.0)) {
+    throw Error::ForKey("cholesky_pivot_tolerance", "must be in [0, 1) (got " + FormatNumber(v, 6) + ")");
+  }
 }
 
 }  // namespace internal

@@ -23,4 +23,16 @@ void ValidateProblem(const QpProblem& p, Eigen::Index n, Eigen::Index m_eq, Eige
 /// Same, with the sizes taken from g, b_eq and b_in.
 void ValidateProblem(const QpProblem& p, const char* who);
 
+/// The argument checks of a baseline solve (`who`: the function): the problem (ValidateProblem),
+/// a non-null x and, when given, an x0 of n entries. Throws uvtrack::Error.
+void ValidateBaselineCall(const QpProblem& p, const Eigen::VectorXd* x0, const Eigen::VectorXd* x, const char* who);
+
+// Settings checks shared by QpSettings, SlsqpSettings and IpoptSettings; each throws
+// uvtrack::Error::ForKey(key, "<what is required> (got <value>)").
+void RequireCountPositive(const char* key, int v);          ///< > 0
+void RequireFinitePositive(const char* key, double v);      ///< finite, > 0
+void RequireFiniteNonNegative(const char* key, double v);   ///< finite, >= 0
+void RequireTimeLimit(double time_limit);                   ///< key "time_limit": finite, >= 0 s (0 = none)
+void RequirePivotTolerance(double cholesky_pivot_tolerance);  ///< key "cholesky_pivot_tolerance": in [0, 1)
+
 }  // namespace uvtrack::optim::internal

@@ -147,43 +147,28 @@ QpStatus MapStatus(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-void CheckPositive(const char* key, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) throw Error::ForKey(key, "must be finite and > 0 (got " + FormatNumber(v, 6) + ")");
-}
-
 }  // namespace
 
 void IpoptSettings::Validate() const {
-  if (max_iterations <= 0) {
-    throw Error::ForKey("max_iterations", "must be > 0 (got " + std::to_string(max_iterations) + ")");
-  }
-  if (!(std::isfinite(time_limit) && time_limit >= 0.0)) {
-    throw Error::ForKey("time_limit", "must be finite and >= 0 s, 0 = none (got " + FormatNumber(time_limit, 6) + ")");
-  }
-  CheckPositive("tol", tol);
-  CheckPositive("constr_viol_tol", constr_viol_tol);
-  CheckPositive("dual_inf_tol", dual_inf_tol);
-  CheckPositive("compl_inf_tol", compl_inf_tol);
-  CheckPositive("active_tolerance", active_tolerance);
+  internal::RequireCountPositive("max_iterations", max_iterations);
+  internal::RequireTimeLimit(time_limit);
+  internal::RequireFinitePositive("tol", tol);
+  internal::RequireFinitePositive("constr_viol_tol", constr_viol_tol);
+  internal::RequireFinitePositive("dual_inf_tol", dual_inf_tol);
+  internal::RequireFinitePositive("compl_inf_tol", compl_inf_tol);
+  internal::RequireFinitePositive("active_tolerance", active_tolerance);
   if (print_level < 0 || print_level > 12) {
     throw Error::ForKey("print_level", "must be in 0..12 (got " + std::to_string(print_level) + ")");
   }
-  if (!(cholesky_pivot_tolerance >= 0.0 && cholesky_pivot_tolerance < 1.0)) {
-    throw Error::ForKey("cholesky_pivot_tolerance",
-                        "must be in [0, 1) (got " + FormatNumber(cholesky_pivot_tolerance, 6) + ")");
-  }
+  internal::RequirePivotTolerance(cholesky_pivot_tolerance);
 }
 
 QpInfo SolveQpWithIpopt(const QpProblem& problem, const IpoptSettings& settings, const Eigen::VectorXd* x0,
                         Eigen::VectorXd* x, Eigen::VectorXd* lambda_eq, Eigen::VectorXd* lambda_in) {
   const auto start = std::chrono::steady_clock::now();
   settings.Validate();
-  internal::ValidateProblem(problem, "SolveQpWithIpopt");
-  if (x == nullptr) throw Error("SolveQpWithIpopt: null x");
+  internal::ValidateBaselineCall(problem, x0, x, "SolveQpWithIpopt");
   const Eigen::Index n = problem.num_variables(), m_eq = problem.num_equalities(), m_in = problem.num_inequalities();
-  if (x0 != nullptr && x0->size() != n) {
-    throw Error("SolveQpWithIpopt: x0 has " + std::to_string(x0->size()) + " entries, expected n = " + std::to_string(n));
-  }
   QpInfo info;
   Eigen::VectorXd l_eq = Eigen::VectorXd::Zero(m_eq), l_in = Eigen::VectorXd::Zero(m_in);
   Eigen::MatrixXd chol = problem.H;

@@ -89,41 +89,21 @@ void EstimateMultipliers(const QpProblem& p, const Eigen::VectorXd& x, double ac
 }  // namespace
 
 void SlsqpSettings::Validate() const {
-  if (max_evaluations <= 0) {
-    throw Error::ForKey("max_evaluations", "must be > 0 (got " + std::to_string(max_evaluations) + ")");
-  }
-  if (!(std::isfinite(time_limit) && time_limit >= 0.0)) {
-    throw Error::ForKey("time_limit", "must be finite and >= 0 s, 0 = none (got " + FormatNumber(time_limit, 6) + ")");
-  }
-  if (!(std::isfinite(ftol_rel) && ftol_rel >= 0.0)) {
-    throw Error::ForKey("ftol_rel", "must be finite and >= 0 (got " + FormatNumber(ftol_rel, 6) + ")");
-  }
-  if (!(std::isfinite(xtol_rel) && xtol_rel >= 0.0)) {
-    throw Error::ForKey("xtol_rel", "must be finite and >= 0 (got " + FormatNumber(xtol_rel, 6) + ")");
-  }
-  if (!(std::isfinite(constraint_tolerance) && constraint_tolerance > 0.0)) {
-    throw Error::ForKey("constraint_tolerance",
-                        "must be finite and > 0 (got " + FormatNumber(constraint_tolerance, 6) + ")");
-  }
-  if (!(std::isfinite(active_tolerance) && active_tolerance > 0.0)) {
-    throw Error::ForKey("active_tolerance", "must be finite and > 0 (got " + FormatNumber(active_tolerance, 6) + ")");
-  }
-  if (!(cholesky_pivot_tolerance >= 0.0 && cholesky_pivot_tolerance < 1.0)) {
-    throw Error::ForKey("cholesky_pivot_tolerance",
-                        "must be in [0, 1) (got " + FormatNumber(cholesky_pivot_tolerance, 6) + ")");
-  }
+  internal::RequireCountPositive("max_evaluations", max_evaluations);
+  internal::RequireTimeLimit(time_limit);
+  internal::RequireFiniteNonNegative("ftol_rel", ftol_rel);
+  internal::RequireFiniteNonNegative("xtol_rel", xtol_rel);
+  internal::RequireFinitePositive("constraint_tolerance", constraint_tolerance);
+  internal::RequireFinitePositive("active_tolerance", active_tolerance);
+  internal::RequirePivotTolerance(cholesky_pivot_tolerance);
 }
 
 QpInfo SolveQpWithSlsqp(const QpProblem& problem, const SlsqpSettings& settings, const Eigen::VectorXd* x0,
                         Eigen::VectorXd* x, Eigen::VectorXd* lambda_eq, Eigen::VectorXd* lambda_in) {
   const auto start = std::chrono::steady_clock::now();
   settings.Validate();
-  internal::ValidateProblem(problem, "SolveQpWithSlsqp");
-  if (x == nullptr) throw Error("SolveQpWithSlsqp: null x");
+  internal::ValidateBaselineCall(problem, x0, x, "SolveQpWithSlsqp");
   const Eigen::Index n = problem.num_variables();
-  if (x0 != nullptr && x0->size() != n) {
-    throw Error("SolveQpWithSlsqp: x0 has " + std::to_string(x0->size()) + " entries, expected n = " + std::to_string(n));
-  }
   QpInfo info;
   Eigen::VectorXd l_eq, l_in;
   Eigen::MatrixXd chol = problem.H;

@@ -374,12 +374,8 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   }
   impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant),
                                                     impl->actuation, impl->environment);
-  for (const auto& [v, key] : {std::pair<const double*, const char*>{s.initial_state.p_N.data(), "position"},
-                               {s.initial_state.rpy.data(), "attitude"}}) {
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(v[i])) map.Fail(std::string("initial_state.") + key, "must be finite");
-    }
-  }
+  if (!s.initial_state.p_N.allFinite()) map.Fail("initial_state.position", "must be finite");
+  if (!s.initial_state.rpy.allFinite()) map.Fail("initial_state.attitude", "must be finite");
   if (!s.initial_state.nu.allFinite()) map.Fail("initial_state.velocity", "must be finite");
   if (std::abs(s.initial_state.rpy[1]) >= 1.5707963267948966) {
     map.Fail("initial_state.attitude", "initial pitch must be inside (-pi/2, pi/2)");

@@ -552,12 +552,15 @@ TEST_F(CliTest, MalformedSetKeyPathsAreRefused) {
   }
 }
 
+/// A hang fails these tests within 30 s instead of the default 120 s.
+const CliOptions kShortTimeout{.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30};
+
 TEST_F(CliTest, OutAtTheRootOrEmptyOrTooLongIsRefused) {
   const fs::path f = Write(kBase);
   for (const std::string out : {"/", "//", "/.", ""}) {
     SCOPED_TRACE("--out '" + out + "'");
     for (const char* command : {"run", "compare"}) {
-      const CliResult r = RunCli({command, f.string(), "--out", out, "--no-plots", "-q"}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+      const CliResult r = RunCli({command, f.string(), "--out", out, "--no-plots", "-q"}, kShortTimeout);
       EXPECT_FALSE(r.timed_out) << r.Describe();
       EXPECT_EQ(r.exit_code, 2) << r.Describe();
       EXPECT_TRUE(Contains(r.err, "--out")) << r.Describe();
@@ -572,7 +575,7 @@ TEST_F(CliTest, OutAtTheRootOrEmptyOrTooLongIsRefused) {
 
 TEST_F(CliTest, DevicesAndFifosAreNotReadAsInputFiles) {
   // /dev/zero never ends and a FIFO blocks: both are refused before reading.
-  const CliResult show = RunCli({"show", "vehicle", "/dev/zero"}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+  const CliResult show = RunCli({"show", "vehicle", "/dev/zero"}, kShortTimeout);
   EXPECT_FALSE(show.timed_out) << show.Describe();
   EXPECT_EQ(show.exit_code, 2) << show.Describe();
   EXPECT_TRUE(Contains(show.err, "'/dev/zero' is not a regular file")) << show.Describe();
@@ -581,7 +584,7 @@ TEST_F(CliTest, DevicesAndFifosAreNotReadAsInputFiles) {
                               {"'/dev/zero' is not a regular file"}});
   const fs::path fifo = dir_ / "scenarios" / "fifo.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const CliResult r = RunCli({"validate", fifo.string()}, {.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30});
+  const CliResult r = RunCli({"validate", fifo.string()}, kShortTimeout);
   EXPECT_FALSE(r.timed_out) << r.Describe();
   EXPECT_EQ(r.exit_code, 2) << r.Describe();
   EXPECT_TRUE(Contains(r.err, "not a regular file")) << r.Describe();

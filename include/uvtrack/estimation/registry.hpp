@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <variant>
@@ -46,6 +47,11 @@ const ComponentTypeInfo* FindObserverType(std::string_view tag);
 
 /// Throws uvtrack::Error on invalid parameters (Error::key() names the field, relative to the spec).
 std::shared_ptr<const DisturbanceObserver> BuildObserver(const ObserverSpec& spec, const ObserverBuildContext& ctx);
+
+/// A controller's optional `disturbance_observer:` built (null when absent), its errors keyed
+/// "disturbance_observer" or "disturbance_observer.<field>" relative to the controller's params.
+std::shared_ptr<const DisturbanceObserver> BuildControllerObserver(const std::optional<ObserverSpec>& spec,
+                                                                   const ObserverBuildContext& ctx);
 
 /// A configuration of a registered type on a shipped vehicle (vehicles/<vehicle>.yaml), for the
 /// observer conformance tests and the docs.
