@@ -72,30 +72,46 @@ ReferenceGenerator::ReferenceGenerator(std::vector<Stage> stages, AttitudeMode m
     if (!s.trajectory) throw Error(which + "has no trajectory");
     if (!(s.end_time > 0.0)) throw Error(which + "end_time must be > 0 s");
     if (!(s.end_radius >= 0.0)) throw Error(which + "end_radius must be >= 0 m");
-    if (i + 1 < stages_.size() && s.end_time >= 1e299) {
+    if (!(s.end_depth >= 0.0) || !std::isfinite(s.end_depth)) throw Error(which + "end_depth must be finite and >= 0 m");
+    if (s.end_radius > 0.0 && s.end_depth > 0.0) throw Error(which + "give end_radius or end_depth, not both");
+    if (s.relative && i == 0) throw Error(which + "the first stage cannot be relative (there is no previous stage)");
+    if (i + 1 < stages_.size() && s.end_time >= 1e299 && !(s.end_depth > 0.0)) {
       throw Error(which + "every stage but the last needs a finite end_time (with end_radius: the local time of "
-                          "its end point)");
+                          "its end point) or an end_depth");
     }
   }
 }
 
 ReferenceGenerator::ReferenceGenerator(std::shared_ptr<const Trajectory> single, AttitudeMode mode,
                                        Vector3 fixed_attitude)
-    : ReferenceGenerator(std::vector<Stage>{Stage{std::move(single), 1e300, 0.0}}, mode, fixed_attitude) {}
+    : ReferenceGenerator(std::vector<Stage>{Stage{std::move(single), 1e300, 0.0, 0.0, false}}, mode, fixed_attitude) {}
 
 void ReferenceGenerator::Update(double t, const Vector3& p_N, ReferenceState* s) const {
   while (s->stage + 1 < num_stages()) {
     const Stage& st = stages_[s->stage];
-    bool done = false;
+    const bool timed_out = t - s->stage_start >= st.end_time;
+    bool arrived = false;
     if (st.end_radius > 0.0) {
       TrajectoryPoint end;
       st.trajectory->Evaluate(st.end_time, &end);
-      done = (end.p[0] - p_N).norm() < st.end_radius;
+      arrived = (end.p[0] - p_N).norm() < st.end_radius;
+    } else if (st.end_depth > 0.0) {
+      arrived = p_N.z() >= st.end_depth || timed_out;
     } else {
-      done = t - s->stage_start >= st.end_time;
+      arrived = timed_out;
     }
-    if (!done) break;
-    s->stage_start = st.end_radius > 0.0 ? t : s->stage_start + st.end_time;
+    if (!arrived) break;
+    // A time stage ends exactly at its end_time; an event (arrival, depth) at the Update's t.
+    const bool event = st.end_radius > 0.0 || (st.end_depth > 0.0 && !timed_out);
+    const double next_start = event ? t : s->stage_start + st.end_time;
+    if (stages_[s->stage + 1].relative) {
+      TrajectoryPoint end;
+      st.trajectory->Evaluate(next_start - s->stage_start, &end);
+      s->offset += end.p[0];  // the previous stage's reference position at its end
+    } else {
+      s->offset.setZero();
+    }
+    s->stage_start = next_start;
     ++s->stage;
   }
 }
@@ -105,7 +121,7 @@ void ReferenceGenerator::Sample(double t, const ReferenceState& s, ReferenceSamp
   TrajectoryPoint tp;
   st.trajectory->Evaluate(t - s.stage_start, &tp);
   out->stage = s.stage;
-  out->eta.head<3>() = tp.p[0];
+  out->eta.head<3>() = tp.p[0] + s.offset;
   out->eta_dot.head<3>() = tp.p[1];
   out->eta_ddot.head<3>() = tp.p[2];
   out->p_dddot = tp.p[3];

@@ -257,7 +257,7 @@ std::shared_ptr<const ReferenceGenerator> BuildReference(const ReferenceSpec& sp
   }
   std::vector<Stage> stages;
   if (spec.trajectory) {
-    stages.push_back({BuildAt(*spec.trajectory, ctx, "trajectory"), 1e300, 0.0});
+    stages.push_back({BuildAt(*spec.trajectory, ctx, "trajectory"), 1e300, 0.0, 0.0, false});
   } else {
     for (std::size_t i = 0; i < spec.stages.size(); ++i) {
       const StageSpec& s = spec.stages[i];
@@ -268,13 +268,25 @@ std::shared_ptr<const ReferenceGenerator> BuildReference(const ReferenceSpec& sp
       if (!(s.end_radius >= 0.0) || !std::isfinite(s.end_radius)) {
         throw Error::ForKey(key + ".end_radius", "end_radius must be >= 0 m");
       }
-      if (!last && !s.end_time) {
+      if (!(s.end_depth >= 0.0) || !std::isfinite(s.end_depth)) {
+        throw Error::ForKey(key + ".end_depth", "end_depth must be >= 0 m (NED depth at which the stage ends)");
+      }
+      if (s.end_depth > 0.0 && s.end_radius > 0.0) {
+        throw Error::ForKey(key + ".end_depth", "give end_radius or end_depth, not both");
+      }
+      if (s.relative && i == 0) {
+        throw Error::ForKey(key + ".relative", "the first stage cannot be relative (there is no previous stage to "
+                                               "continue from)");
+      }
+      if (!last && !s.end_time && !(s.end_depth > 0.0)) {
         throw Error::ForKey(key, "a stage other than the last needs end_time (the switch time, or with end_radius "
-                                 "the local time of its end point)");
+                                 "the local time of its end point) or end_depth");
       }
       if (s.end_time && !(*s.end_time > 0.0)) throw Error::ForKey(key + ".end_time", "end_time must be > 0 s");
       st.end_time = s.end_time.value_or(1e300);
       st.end_radius = s.end_radius;
+      st.end_depth = s.end_depth;
+      st.relative = s.relative;
       stages.push_back(st);
     }
   }

@@ -381,8 +381,8 @@ std::shared_ptr<const Trajectory> Line(const Vector3& from, const Vector3& veloc
 
 TEST(ReferenceGenerator, StagesSwitchByTime) {
   const ReferenceGenerator gen(
-      {Stage{Hold(Vector3(1, 0, 0)), 5.0, 0.0}, Stage{Line(Vector3(0, 0, 2), Vector3(1, 0, 0)), 5.0, 0.0},
-       Stage{Hold(Vector3(0, 0, 9)), 1e300, 0.0}},
+      {Stage{Hold(Vector3(1, 0, 0)), 5.0, 0.0, 0.0, false}, Stage{Line(Vector3(0, 0, 2), Vector3(1, 0, 0)), 5.0, 0.0, 0.0, false},
+       Stage{Hold(Vector3(0, 0, 9)), 1e300, 0.0, 0.0, false}},
       AttitudeMode::kFixed);
   ASSERT_EQ(gen.num_stages(), 3);
   ReferenceState st = gen.CreateState();
@@ -408,8 +408,8 @@ TEST(ReferenceGenerator, StagesSwitchByTime) {
 }
 
 TEST(ReferenceGenerator, LateUpdateSkipsStagesWithExactStartTimes) {
-  const ReferenceGenerator gen({Stage{Hold(Vector3::Zero()), 2.5, 0.0}, Stage{Hold(Vector3::Ones()), 4.0, 0.0},
-                                Stage{Line(Vector3::Zero(), Vector3(0, 1, 0)), 1e300, 0.0}},
+  const ReferenceGenerator gen({Stage{Hold(Vector3::Zero()), 2.5, 0.0, 0.0, false}, Stage{Hold(Vector3::Ones()), 4.0, 0.0, 0.0, false},
+                                Stage{Line(Vector3::Zero(), Vector3(0, 1, 0)), 1e300, 0.0, 0.0, false}},
                                AttitudeMode::kTrajectory);
   ReferenceState st = gen.CreateState();
   gen.Update(8.0, Vector3::Zero(), &st);  // both 2.5 s and 6.5 s boundaries passed
@@ -424,7 +424,7 @@ TEST(ReferenceGenerator, StagesSwitchByRadius) {
   // Stage 0: go from the origin to (10, 0, 0) at 1 m/s (holding there from local time 10 s);
   // it ends when the vehicle is within 0.5 m of the stage's position at local time 10 s.
   auto go = std::make_shared<StraightLine>(StraightLineBetween(Vector3::Zero(), Vector3(10, 0, 0), 1.0));
-  const ReferenceGenerator gen({Stage{go, 10.0, 0.5}, Stage{Line(Vector3(10, 0, 0), Vector3(0, 0, 0.5)), 1e300, 0.0}},
+  const ReferenceGenerator gen({Stage{go, 10.0, 0.5, 0.0, false}, Stage{Line(Vector3(10, 0, 0), Vector3(0, 0, 0.5)), 1e300, 0.0, 0.0, false}},
                                AttitudeMode::kFixed);
   ReferenceState st = gen.CreateState();
   gen.Update(8.0, Vector3(9.4, 0, 0), &st);  // 0.6 m away
@@ -448,7 +448,7 @@ TEST(ReferenceGenerator, UpdateAndSampleDoNotAllocate) {
   for (AttitudeMode mode : {AttitudeMode::kTrajectory, AttitudeMode::kFixed, AttitudeMode::kFromVelocity,
                             AttitudeMode::kHeadingFromVelocity}) {
     const ReferenceGenerator gen(
-        {Stage{Tumbling(), 3.0, 0.0}, Stage{go, 10.0, 0.5}, Stage{ClimbingHelix(), 1e300, 0.0}}, mode,
+        {Stage{Tumbling(), 3.0, 0.0, 0.0, false}, Stage{go, 10.0, 0.5, 0.0, false}, Stage{ClimbingHelix(), 1e300, 0.0, 0.0, false}}, mode,
         Vector3(0.1, 0.2, 0.3));
     ReferenceState st = gen.CreateState();
     ReferenceSample s;
@@ -474,10 +474,62 @@ TEST(ReferenceGenerator, UpdateAndSampleDoNotAllocate) {
 
 TEST(ReferenceGenerator, RejectsMissingStagesOrTrajectories) {
   EXPECT_THROW(ReferenceGenerator(std::vector<Stage>{}, AttitudeMode::kTrajectory), Error);
-  EXPECT_THROW(ReferenceGenerator({Stage{Hold(Vector3::Zero()), 1.0, 0.0}, Stage{nullptr, 1e300, 0.0}},
+  EXPECT_THROW(ReferenceGenerator({Stage{Hold(Vector3::Zero()), 1.0, 0.0, 0.0, false}, Stage{nullptr, 1e300, 0.0, 0.0, false}},
                                   AttitudeMode::kTrajectory),
                Error);
   EXPECT_THROW(ReferenceGenerator(std::shared_ptr<const Trajectory>{}, AttitudeMode::kTrajectory), Error);
+}
+
+TEST(ReferenceGenerator, DepthStageEndsAtTheDepthAndARelativeStageContinuesFromItsEnd) {
+  // Seed 001's mission (docs/references.md §4): dive along x at 4 m/s towards depth 20 m (a step in
+  // depth), then, once the vehicle is 18 m deep, search relative to where the dive stopped.
+  const Stage dive{Line(Vector3(0, 0, 20), Vector3(4, 0, 0)), 1e300, 0.0, 18.0, false};
+  const Stage search{Line(Vector3::Zero(), Vector3(0, 1, 0)), 1e300, 0.0, 0.0, true};
+  const ReferenceGenerator gen({dive, search}, AttitudeMode::kFixed);
+  ReferenceState st = gen.CreateState();
+  gen.Update(3.0, Vector3(11, 0, 17.9), &st);
+  EXPECT_EQ(st.stage, 0);
+  gen.Update(100.0, Vector3(11, 0, 17.99), &st);  // no end_time: time alone does not end it
+  EXPECT_EQ(st.stage, 0);
+  gen.Update(101.5, Vector3(12, 0, 18.0), &st);  // reached the depth
+  EXPECT_EQ(st.stage, 1);
+  EXPECT_EQ(st.stage_start, 101.5);
+  EXPECT_EQ(st.offset, Vector3(4 * 101.5, 0, 20));  // the dive's reference at the switch
+  ReferenceSample s;
+  gen.Sample(101.5, st, &s);
+  EXPECT_EQ(Vector3(s.eta.head<3>()), Vector3(406, 0, 20));  // continuous in position
+  gen.Sample(104.5, st, &s);
+  EXPECT_EQ(Vector3(s.eta.head<3>()), Vector3(406, 3, 20));
+  EXPECT_EQ(Vector3(s.eta_dot.head<3>()), Vector3(0, 1, 0));
+}
+
+TEST(ReferenceGenerator, DepthStageAlsoEndsAtItsEndTimeAndOffsetsAccumulate) {
+  const Stage dive{Line(Vector3::Zero(), Vector3(1, 0, 1)), 5.0, 0.0, 50.0, false};
+  const Stage hold{Hold(Vector3(0, 0, 1)), 2.0, 0.0, 0.0, true};
+  const Stage next{Hold(Vector3(1, 0, 0)), 1e300, 0.0, 0.0, true};
+  const ReferenceGenerator gen({dive, hold, next}, AttitudeMode::kFixed);
+  ReferenceState st = gen.CreateState();
+  gen.Update(7.5, Vector3(5, 0, 5), &st);  // past 5 s (not 50 m deep) and past the 2 s hold
+  EXPECT_EQ(st.stage, 2);
+  EXPECT_EQ(st.stage_start, 7.0);
+  // The dive ended at (5, 0, 5); the relative hold stood at (5, 0, 5) + (0, 0, 1); the last stage
+  // continues from there.
+  EXPECT_EQ(st.offset, Vector3(5, 0, 6));
+  ReferenceSample s;
+  gen.Sample(8.0, st, &s);
+  EXPECT_EQ(Vector3(s.eta.head<3>()), Vector3(6, 0, 6));
+}
+
+TEST(ReferenceGenerator, RejectsBadDepthAndRelativeStages) {
+  const auto h = Hold(Vector3::Zero());
+  EXPECT_THROW(ReferenceGenerator({Stage{h, 1e300, 0.0, 0.0, true}}, AttitudeMode::kFixed), Error);
+  EXPECT_THROW(ReferenceGenerator({Stage{h, 1.0, 0.5, 2.0, false}, Stage{h, 1e300, 0.0, 0.0, false}}, AttitudeMode::kFixed),
+               Error);
+  EXPECT_THROW(ReferenceGenerator({Stage{h, 1.0, 0.0, -1.0, false}, Stage{h, 1e300, 0.0, 0.0, false}}, AttitudeMode::kFixed),
+               Error);
+  // A stage that ends by depth alone needs no end_time.
+  EXPECT_NO_THROW(ReferenceGenerator({Stage{h, 1e300, 0.0, 2.0, false}, Stage{h, 1e300, 0.0, 0.0, true}},
+                                     AttitudeMode::kFixed));
 }
 
 }  // namespace

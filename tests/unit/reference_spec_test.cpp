@@ -168,6 +168,17 @@ TEST(ReferenceSpec, BuildReferenceNamesItsKeys) {
   spec.stages[2].end_radius = -0.5;
   EXPECT_EQ(key_of(spec), "stages[2].end_radius");
   spec.stages[2].end_radius = 0.5;
+  spec.stages[1].end_depth = -1.0;
+  EXPECT_EQ(key_of(spec), "stages[1].end_depth");
+  spec.stages[1].end_depth = 3.0;
+  spec.stages[1].end_radius = 1.0;
+  EXPECT_EQ(key_of(spec), "stages[1].end_depth");  // not both
+  spec.stages[1].end_radius = 0.0;
+  spec.stages[1].end_time.reset();  // a depth stage needs no end_time
+  spec.stages[0].relative = true;
+  EXPECT_EQ(key_of(spec), "stages[0].relative");
+  spec.stages[0].relative = false;
+  spec.stages[1].relative = true;
   const auto gen = BuildReference(spec, TrajectoryBuildContext{});
   EXPECT_EQ(gen->num_stages(), 3);
 }

@@ -47,17 +47,24 @@ constexpr std::array<NamedValue<AttitudeMode>, 4> NameTable(AttitudeMode) {
 
 /// A stage of a piecewise reference. The stage's trajectory is evaluated at local time
 /// t - t_start(stage). A stage ends at `end_time` (local) or, when `end_radius` > 0, when the
-/// vehicle is within end_radius of the stage's position at local time `end_time`.
+/// vehicle is within end_radius of the stage's position at local time `end_time`, or, when
+/// `end_depth` > 0, when the measured depth (NED z) reaches end_depth (or at end_time, whichever
+/// comes first). A `relative` stage's trajectory is an offset from the reference position at the
+/// moment the stage starts (the previous stage's position at its end), so the path continues
+/// where the previous one stopped (docs/references.md §4).
 struct Stage {
   std::shared_ptr<const Trajectory> trajectory;
   double end_time = 1e300;
   double end_radius = 0.0;
+  double end_depth = 0.0;
+  bool relative = false;
 };
 
 /// Per-run state of the reference (active stage).
 struct ReferenceState {
   int stage = 0;
   double stage_start = 0.0;
+  Vector3 offset = Vector3::Zero();  ///< added to the active stage's position (relative stages)
 };
 
 class ReferenceGenerator {

@@ -93,12 +93,18 @@ struct StageSpec {
   /// required on every stage but the last, > 0.
   std::optional<double> end_time;
   double end_radius = 0.0;  ///< > 0: the stage ends when the vehicle is this close to its end point, m
+  /// > 0: the stage ends when the measured depth (NED z) reaches this value, m (or at end_time).
+  double end_depth = 0.0;
+  /// The trajectory is an offset from the reference position at which the previous stage ended.
+  bool relative = false;
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("trajectory", &trajectory, kRequired);
     a->Visit("end_time", &end_time);
     a->Visit("end_radius", &end_radius);
+    a->Visit("end_depth", &end_depth);
+    a->Visit("relative", &relative);
   }
 };
 
