@@ -19,6 +19,7 @@ namespace internal {
 StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx);
 StudyContent RunJhuAmbc(const StudyContext& ctx);
 StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
+StudyContent RunStateTransformMpc(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -47,6 +48,12 @@ const std::vector<Entry>& Registry() {
         "functions (seed 004)",
         "seed 004: virtual-vehicle reference (line, then helix), adaptive backstepping with tanh and projection vs without tanh"},
        internal::RunAdaptiveBackstepping},
+      {{"state-transform-mpc",
+        "Hong, Yang, Li, Xu, Xia, Xu (2024), State-Transform MPC-SMC-based trajectory tracking control of a cross-rudder "
+        "AUV carrying out underwater searching tasks (seed 001)",
+        "seed 001: robustness (57) under (56) in two readings, transform test (58), line and sine dives (59), search "
+        "(60); proposed vs MPC-SMC vs MPC, optimization time, observer bound, every QP re-solved by Ipopt and SLSQP"},
+       internal::RunStateTransformMpc},
   };
   return entries;
 }
