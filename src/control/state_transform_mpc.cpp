@@ -39,6 +39,7 @@ struct GuidanceState final : ControllerState {
   long sample = 0;
   Vector6 v_prev = Vector6::Zero();  ///< v(k-1) of eq. (16): the previous command
   Vector6 v_d = Vector6::Zero();
+  Vector6 v_from = Vector6::Zero();  ///< the command at the start of the current sample (ramp)
   ControlStatus status = ControlStatus::kOk;
   // The last solve, for telemetry.
   optim::QpInfo info;
@@ -144,6 +145,10 @@ void StateTransformMpcGuidance::Compute(const ControlInput& in, ControllerState*
   if (solve_now) {
     // Eq. (22): the diving stage ends once the depth reaches K times the target depth (no return).
     if (st.stage == 1 && x.p_N.z() >= depth_switch) st.stage = 2;
+    if (p_.previous_velocity == MpcVelocityState::kMeasured) {
+      st.v_prev = x.nu;
+      st.v_prev[3] = 0.0;  // the models have no roll rate
+    }
     StageWork& w = st.stage == 1 ? st.diving : st.searching;
     const optim::ActiveSetQpSolver& solver = st.stage == 1 ? diving_solver_ : searching_solver_;
     const int nv = w.builder.prediction().num_velocities();
@@ -188,11 +193,20 @@ void StateTransformMpcGuidance::Compute(const ControlInput& in, ControllerState*
                                                                         : ControlStatus::kFallback;
     }
     st.cost = QuadraticCost(w.qp, w.plan) + w.builder.cost_constant();
+    st.v_from = st.v_d;  // the command so far (its end value, with the ramp)
     st.v_d = w.builder.DesiredVelocity(st.v_prev, w.plan);  // eqs. (26)-(27)
     st.v_prev = st.v_d;
   }
-  out->nu_d = st.v_d;
-  out->nu_d_dot.setZero();  // v_d is held between MPC samples
+  if (p_.desired_velocity == MpcVelocityProfile::kRamp) {
+    // From v_d(k-1) at the MPC sample to v_d(k) one sample later, with its rate as v_d'.
+    const double j = static_cast<double>((st.sample - 1) % samples_per_solve_);
+    const double frac = j / static_cast<double>(samples_per_solve_);
+    out->nu_d = st.v_from + frac * (st.v_d - st.v_from);
+    out->nu_d_dot = (st.v_d - st.v_from) / p_.searching.sample_time;
+  } else {
+    out->nu_d = st.v_d;
+    out->nu_d_dot.setZero();  // v_d is held between MPC samples
+  }
   out->dnu_d_dot_dnu.setZero();
   out->nu_d_ddot_rest.setZero();
   out->commanded = st.stage == 1 ? kDivingDofs : kSearchingDofs;

@@ -132,6 +132,54 @@ TEST(StateTransformMpc, PackagedSolversOnTheSameProblems) {
   }
 }
 
+TEST(StateTransformMpc, RampedCommandInterpolatesAndFeedsItsRateToTheVelocityLoop) {
+  // desired_velocity: ramp (decision 4): between MPC samples v_d runs linearly from v_d(k-1) to
+  // v_d(k), reached one sample later, and v_d' = dv*(k)/T goes to the velocity loop's M v_d' term.
+  const std::string ramp = "  - {name: p, type: state_transform_mpc, transform: false, desired_velocity: ramp}\n";
+  const std::string hold = "  - {name: p, type: state_transform_mpc, transform: false}\n";
+  const sim::RunResult r = RunFirst(Scenario(ramp, 10.0));
+  const sim::RunResult h = RunFirst(Scenario(hold, 10.0));
+  ASSERT_EQ(r.status, sim::RunStatus::kReachedEnd);
+  for (const char* dof : {"u", "v", "w", "q", "r"}) {
+    const auto& c = Col(r, std::string("tel.nu_d.") + dof);
+    for (std::size_t k0 = 0; k0 + 5 < c.size(); k0 += 5) {
+      for (std::size_t j = 1; j < 5; ++j) {
+        ASSERT_NEAR(c[k0 + j], c[k0] + (static_cast<double>(j) / 5.0) * (c[k0 + 5] - c[k0]), 1e-12) << dof << " " << k0;
+      }
+    }
+  }
+  // With the feed-forward the vehicle follows the command closely; held, it lags.
+  for (const char* dof : {"surge", "heave"}) {
+    const double er = *std::max_element(Col(r, std::string("tel.inner.ev.") + dof).begin(),
+                                        Col(r, std::string("tel.inner.ev.") + dof).end(),
+                                        [](double a, double b) { return std::abs(a) < std::abs(b); });
+    const double eh = *std::max_element(Col(h, std::string("tel.inner.ev.") + dof).begin(),
+                                        Col(h, std::string("tel.inner.ev.") + dof).end(),
+                                        [](double a, double b) { return std::abs(a) < std::abs(b); });
+    EXPECT_LT(std::abs(er), 0.5 * std::abs(eh)) << dof;
+  }
+}
+
+TEST(StateTransformMpc, MeasuredPreviousVelocityKeepsTheCommandWithinOneIncrementOfTheVelocity) {
+  // previous_velocity: measured (decision 3): v(k-1) of eq. (16) is the measured velocity, so
+  // v_d(k) = nu(k) + dv*(k|k) lies within the increment box of the measured velocity.
+  const sim::RunResult r = RunFirst(Scenario(
+      "  - {name: p, type: state_transform_mpc, transform: false, previous_velocity: measured}\n", 10.0));
+  ASSERT_EQ(r.status, sim::RunStatus::kReachedEnd);
+  const auto& solved = Col(r, "tel.outer.solved");
+  double largest = 0.0;
+  for (const char* dof : {"u", "v", "w", "q", "r"}) {
+    const auto& c = Col(r, std::string("tel.nu_d.") + dof);
+    const auto& nu = Col(r, dof);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (solved[k] != 1.0) continue;
+      ASSERT_LE(std::abs(c[k] - nu[k]), 0.8 + 1e-12) << dof << " " << k;
+      largest = std::max(largest, std::abs(c[k] - nu[k]));
+    }
+  }
+  EXPECT_GT(largest, 0.1);  // the increments are used, not zero
+}
+
 TEST(StateTransformMpc, InvalidParametersNameTheirKey) {
   const auto message = [](const std::string& controller) {
     try {
@@ -156,6 +204,11 @@ TEST(StateTransformMpc, InvalidParametersNameTheirKey) {
   EXPECT_NE(m.find("r.pitch"), std::string::npos) << m;
   m = message("  - {name: p, type: state_transform_mpc, target_depth: 5, qp: {max_iterations: 0}}\n");
   EXPECT_NE(m.find("controllers[0].qp.max_iterations"), std::string::npos) << m;
+  m = message("  - {name: p, type: state_transform_mpc, target_depth: 5, desired_velocity: linear}\n");
+  EXPECT_NE(m.find("controllers[0].desired_velocity"), std::string::npos) << m;
+  EXPECT_NE(m.find("ramp"), std::string::npos) << m;  // lists the valid names
+  m = message("  - {name: p, type: state_transform_mpc, target_depth: 5, previous_velocity: estimated}\n");
+  EXPECT_NE(m.find("controllers[0].previous_velocity"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -41,6 +41,24 @@ constexpr std::array<NamedValue<MpcSolver>, 3> NameTable(MpcSolver) {
 }
 constexpr std::string_view EnumNoun(MpcSolver) { return "QP solver"; }
 
+/// What v(k-1) in the MPC's state X(k) = [G(k); v(k-1)] of eq. (16) is (docs/controllers/state_transform_mpc.md
+/// §8, decision 3): the previous command v_d(k-1) (eq. 27 equates v_d with the model's v), or the
+/// measured body velocity at sample k (the vehicle's velocity, the nomenclature's v).
+enum class MpcVelocityState { kCommand, kMeasured };
+constexpr std::array<NamedValue<MpcVelocityState>, 2> NameTable(MpcVelocityState) {
+  return {{{MpcVelocityState::kCommand, "command"}, {MpcVelocityState::kMeasured, "measured"}}};
+}
+constexpr std::string_view EnumNoun(MpcVelocityState) { return "previous-velocity reading"; }
+
+/// How the velocity loop receives v_d between MPC samples (docs/controllers/state_transform_mpc.md
+/// §8, decision 4): held with v_d' = 0, or ramped from v_d(k-1) to v_d(k) over the sample with
+/// v_d' = dv*(k) / T (the MPC's increment per sample as the desired acceleration of eq. 36).
+enum class MpcVelocityProfile { kHold, kRamp };
+constexpr std::array<NamedValue<MpcVelocityProfile>, 2> NameTable(MpcVelocityProfile) {
+  return {{{MpcVelocityProfile::kHold, "hold"}, {MpcVelocityProfile::kRamp, "ramp"}}};
+}
+constexpr std::string_view EnumNoun(MpcVelocityProfile) { return "desired-velocity profile"; }
+
 struct StateTransformMpcGuidanceParams {
   /// The searching-stage (5-DOF) MPC: Tables 1-2 of the paper.
   mpc::MpcGuidanceParams searching = mpc::MpcGuidanceParams::FiveDofPaper();
@@ -53,6 +71,10 @@ struct StateTransformMpcGuidanceParams {
   /// The searching depth (NED z, m, > 0) the diving stage descends to. Required with transform.
   double target_depth = 0.0;
   MpcSolver solver = MpcSolver::kActiveSet;
+  /// v(k-1) of eq. (16): the previous command (default) or the measured velocity.
+  MpcVelocityState previous_velocity = MpcVelocityState::kCommand;
+  /// v_d between MPC samples: held (default) or ramped with its rate as v_d'.
+  MpcVelocityProfile desired_velocity = MpcVelocityProfile::kHold;
   optim::QpSettings qp;  ///< settings of the active-set solver (tolerances of the baselines follow them)
 };
 
@@ -99,6 +121,8 @@ struct StateTransformMpcParams {
     a->Visit("transform_k", &guidance.transform_k);
     a->Visit("target_depth", &guidance.target_depth);
     a->Visit("solver", &guidance.solver);
+    a->Visit("previous_velocity", &guidance.previous_velocity);
+    a->Visit("desired_velocity", &guidance.desired_velocity);
     a->Visit("qp", &guidance.qp);
     a->Visit("velocity", &velocity);
   }
