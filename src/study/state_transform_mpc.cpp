@@ -6,6 +6,7 @@
 // "MPC" (5-DOF MPC alone). The paper reports figures and three optimization-time savings; the
 // criteria below are fixed before evaluation (the docs page, §3, explains each).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -49,6 +50,7 @@ const int kFreeIndex[5] = {0, 1, 2, 4, 5};
 
 struct RunNumbers {
   double e0 = 0.0, rmse = 0.0, rmse_after10 = 0.0, final_error = 0.0;
+  std::array<double, 3> rmse_axis{};  // x, y, z over the whole run (the paper's per-axis error figures)
   double t_conv = std::nan("");
   double z_overshoot = 0.0;  // m, the largest z error of the opposite sign to the initial one
   double mpc_time_us = std::nan("");  // mean compute time of a control step with an MPC solve
@@ -99,6 +101,12 @@ RunNumbers Analyse(const sim::RunResult& r) {
     n.t_conv = t[last_out + 1];
   }  // else: outside the band at the end: NaN
   if (!n.reached_end) n.t_conv = std::nan("");
+  for (std::size_t a = 0; a < 3; ++a) {
+    const auto& c = log.column("err." + std::string(kEtaNames[a]));
+    double q = 0.0;
+    for (double v : c) q += v * v;
+    n.rmse_axis[a] = std::sqrt(q / static_cast<double>(c.size()));
+  }
   const auto& ez = log.column("err.z");
   const double sgn = ez.front() >= 0.0 ? 1.0 : -1.0;
   for (double v : ez) n.z_overshoot = std::max(n.z_overshoot, -sgn * v);
@@ -353,13 +361,14 @@ Check ConvergenceCheck(const std::string& name, const std::string& reading, cons
 }
 
 void CaseTable(std::ostringstream& md, const CaseRuns& c, const std::vector<RunNumbers>& nums) {
-  md << "| controller | status | e(0) m | time to 2 % s | RMSE m | RMSE t >= 10 s m | final m | z overshoot m | "
-        "MPC step µs (mean) | MPC solves (diving) | fallbacks | stage switch s |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| controller | status | e(0) m | time to 2 % s | RMSE m | RMSE x / y / z m | RMSE t >= 10 s m | final m | "
+        "z overshoot m | MPC step µs (mean) | MPC solves (diving) | fallbacks | stage switch s |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < nums.size(); ++i) {
     const RunNumbers& n = nums[i];
     md << "| " << c.summaries[i].controller << " | " << (n.reached_end ? "reached end" : "**stopped**") << " | "
-       << Num(n.e0) << " | " << Num(n.t_conv) << " | " << Num(n.rmse) << " | " << Num(n.rmse_after10) << " | "
+       << Num(n.e0) << " | " << Num(n.t_conv) << " | " << Num(n.rmse) << " | " << Num(n.rmse_axis[0], 3) << " / "
+       << Num(n.rmse_axis[1], 3) << " / " << Num(n.rmse_axis[2], 3) << " | " << Num(n.rmse_after10) << " | "
        << Num(n.final_error, 3) << " | " << Num(n.z_overshoot, 3) << " | " << Num(n.mpc_time_us, 3) << " | "
        << n.mpc_samples << " (" << n.diving_samples << ") | " << n.fallbacks << " | "
        << (std::isnan(n.switch_time) ? std::string("—") : Num(n.switch_time)) << " |\n";
@@ -383,6 +392,9 @@ output::Json CaseJson(const CaseRuns& c, const std::vector<RunNumbers>& nums) {
     r.Set("time_to_2pct_s", n.t_conv);
     r.Set("rmse_m", n.rmse);
     r.Set("rmse_after_10s_m", n.rmse_after10);
+    r.Set("rmse_x_m", n.rmse_axis[0]);
+    r.Set("rmse_y_m", n.rmse_axis[1]);
+    r.Set("rmse_z_m", n.rmse_axis[2]);
     r.Set("final_error_m", n.final_error);
     r.Set("z_overshoot_m", n.z_overshoot);
     r.Set("mpc_step_mean_us", n.mpc_time_us);
@@ -408,19 +420,23 @@ std::vector<std::string> Figures(const StudyContext& ctx, const CaseRuns& c, boo
   stage.title = "MPC stage (1 diving 3-DOF, 2 searching 5-DOF; eq. 22)";
   stage.columns = {"tel.outer.stage"};
   stage.y_label = "stage";
-  std::vector<output::TelemetryPlot> tel = {time, stage};
+  std::vector<std::string> pngs = CaseFigures(ctx, c,
+                                              {output::Figure::kPath3d, output::Figure::kPathXy, output::Figure::kPathXz,
+                                               output::Figure::kPositionErrors},
+                                              {time, stage}, "seed 001 " + c.name);
   if (observer) {
+    // The observer's estimate exists in the runs that have one (not "MPC").
     output::TelemetryPlot obs;
     obs.name = "observer_estimate";
-    obs.title = "prescribed-time observer estimate d_hat and the true disturbance tau_d (eq. 37)";
+    obs.title = "prescribed-time observer estimate d_hat vs the true disturbance tau_d (eq. 37), proposed";
     obs.columns = {"tel.inner.dhat.surge", "tau_d.X", "tel.inner.dhat.heave", "tau_d.Z", "tel.inner.dhat.pitch", "tau_d.M"};
     obs.panels = true;
-    tel.push_back(obs);
+    const std::size_t i = c.index(kProposed);
+    const auto more = SeriesFigures(ctx, c.name, {{c.summaries[i].controller, &c.results[i].log}}, {}, {obs},
+                                    "seed 001 " + c.name);
+    pngs.insert(pngs.end(), more.begin(), more.end());
   }
-  return CaseFigures(ctx, c,
-                     {output::Figure::kPath3d, output::Figure::kPathXy, output::Figure::kPathXz,
-                      output::Figure::kPositionErrors},
-                     tel, "seed 001 " + c.name);
+  return pngs;
 }
 
 }  // namespace
@@ -443,146 +459,193 @@ StudyContent RunStateTransformMpc(const StudyContext& ctx) {
       "the paper's Tables 1-3, the QP solved by our active-set solver for all three controllers, and re-solve every "
       "QP of one run with NLopt SLSQP and Ipopt.";
 
-  // ---- robustness (57), both readings of (56) ----
-  const scenario::Scenario s_rob = LoadStudyScenario(kStudy, "robustness.yaml");
-  const CaseRuns rob = RunCase(ctx, "robustness", s_rob);
-  CountRuns(rob, &out);
-  const scenario::Scenario s_roba = LoadStudyScenario(kStudy, "robustness_acceleration_reading.yaml");
-  const CaseRuns roba = RunCase(ctx, "robustness_acceleration_reading", s_roba);
-  CountRuns(roba, &out);
-  const scenario::Scenario s_tr = LoadStudyScenario(kStudy, "transform.yaml");
-  const CaseRuns tr = RunCase(ctx, "transform", s_tr);
-  CountRuns(tr, &out);
-  const scenario::Scenario s_line = LoadStudyScenario(kStudy, "line.yaml");
-  const CaseRuns line = RunCase(ctx, "line", s_line);
-  CountRuns(line, &out);
-  const scenario::Scenario s_sine = LoadStudyScenario(kStudy, "sine.yaml");
-  const CaseRuns sine = RunCase(ctx, "sine", s_sine);
-  CountRuns(sine, &out);
-  const scenario::Scenario s_search = LoadStudyScenario(kStudy, "search.yaml");
-  const CaseRuns search = RunCase(ctx, "search", s_search);
-  CountRuns(search, &out);
-
-  const auto n_rob = AnalyseCase(rob), n_roba = AnalyseCase(roba), n_tr = AnalyseCase(tr), n_line = AnalyseCase(line),
-             n_sine = AnalyseCase(sine), n_search = AnalyseCase(search);
+  // Every case runs under each reading of the MPC-SMC interface (§2 of the docs page): what
+  // v(k-1) of eq. (16) is, and how eq. (36) gets v_d'. The first is the controller's default.
+  struct Reading {
+    std::string id, suffix, text;
+    std::vector<std::string> sets;
+  };
+  const auto all = [](const std::string& key, const std::string& value) {
+    std::vector<std::string> v;
+    for (int i = 0; i < 3; ++i) v.push_back("controllers[" + std::to_string(i) + "]." + key + "=" + value);
+    return v;
+  };
+  std::vector<Reading> readings = {
+      {"hold_command", "", "v_d held between MPC samples (v_d' = 0), v(k-1) = the previous command", {}},
+      {"ramp_command", "_ramp", "v_d ramped over each MPC sample with v_d' = dv*(k)/T, v(k-1) = the previous command",
+       all("desired_velocity", "ramp")},
+      {"hold_measured", "_measured", "v_d held (v_d' = 0), v(k-1) = the measured velocity",
+       all("previous_velocity", "measured")},
+      {"ramp_measured", "_measured_ramp", "v_d ramped with v_d' = dv*(k)/T, v(k-1) = the measured velocity", {}},
+  };
+  for (const auto& v : {all("desired_velocity", "ramp"), all("previous_velocity", "measured")}) {
+    readings.back().sets.insert(readings.back().sets.end(), v.begin(), v.end());
+  }
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"robustness", "robustness.yaml"}, {"robustness_acceleration_reading", "robustness_acceleration_reading.yaml"},
+      {"transform", "transform.yaml"},   {"line", "line.yaml"},
+      {"sine", "sine.yaml"},             {"search", "search.yaml"}};
+  const std::vector<std::string> titles = {
+      "Robustness test (57), D1 + D2 as forces", "Robustness test (57), D1 + D2 as accelerations",
+      "Transform method test (58)",              "Diving experiment, line (59 R1)",
+      "Diving experiment, sine (59 R2)",         "Underwater searching task (60)"};
   const auto pick = [](const CaseRuns& c, const std::vector<RunNumbers>& n, const char* name) -> const RunNumbers& {
     return n[c.index(name)];
   };
 
-  out.checks.push_back(ConvergenceCheck("robustness_convergence_time", "(56) read as forces, case robustness",
-                                        pick(rob, n_rob, kProposed), pick(rob, n_rob, kMpcSmc), pick(rob, n_rob, kMpc)));
-  out.checks.push_back(ConvergenceCheck("robustness_convergence_time_acceleration_reading",
-                                        "(56) read as accelerations, case robustness_acceleration_reading",
-                                        pick(roba, n_roba, kProposed), pick(roba, n_roba, kMpcSmc),
-                                        pick(roba, n_roba, kMpc)));
-  {
-    const RunNumbers& p = pick(tr, n_tr, kProposed);
-    const RunNumbers& ms = pick(tr, n_tr, kMpcSmc);
-    const RunNumbers& m = pick(tr, n_tr, kMpc);
-    Check ch;
-    ch.name = "transform_reduces_z_overshoot";
-    ch.description = "Largest depth error of the opposite sign to the initial one (the vehicle passing below the "
-                     "desired depth), proposed controller, case transform (58).";
-    ch.paper_text = "\"the overshoot observed in the controller without the transform method is significantly larger\" "
-                    "(Sec. 4.3, Figs. 13-15)";
-    ch.ours = p.z_overshoot;
-    ch.unit = "m";
-    ch.tolerance = "ours < the MPC-SMC overshoot (the same controller without the transform)";
-    ch.pass = p.reached_end && ms.reached_end && p.z_overshoot < ms.z_overshoot;
-    ch.note = "MPC-SMC " + Num(ms.z_overshoot, 3) + " m, MPC " + Num(m.z_overshoot, 3) + " m. Stage switch of the proposed "
-              "controller at t = " + Num(p.switch_time) + " s.";
-    out.checks.push_back(ch);
-  }
-  out.checks.push_back(SavingCheck(
-      "optimization_time_saving_line", "line (59, R1)", 31, 48, pick(line, n_line, kProposed), pick(line, n_line, kMpcSmc),
-      pick(line, n_line, kMpc), "31 % and 48 % less optimization time than MPC-SMC and MPC (line, Fig. 22)"));
-  out.checks.push_back(SavingCheck(
-      "optimization_time_saving_sine", "sine (59, R2)", 27, 38, pick(sine, n_sine, kProposed), pick(sine, n_sine, kMpcSmc),
-      pick(sine, n_sine, kMpc), "27 % and 38 % less optimization time than MPC-SMC and MPC (sine wave, Fig. 23)"));
-  out.checks.push_back(SavingCheck("optimization_time_saving_search", "search (60)", 24, 30,
-                                   pick(search, n_search, kProposed), pick(search, n_search, kMpcSmc),
-                                   pick(search, n_search, kMpc),
-                                   "24 % and 30 % less optimization time than MPC-SMC and MPC (searching task, Fig. 28)"));
-
-  // ---- observer ----
-  const sim::RunResult& rp = rob.results[rob.index(kProposed)];
-  const ObserverNumbers obs = AnalyseObserver(s_rob, rp.log);
-  {
-    Check ch;
-    ch.name = "observer_prescribed_time";
-    ch.description = "Largest ratio over u, v, w, q, r and the control samples t >= T = 0.1 s of |d_hat_i - d_i| to the "
-                     "bound B_i = delta_i h (1 + Phi) / (2 (1 - Phi)) + R_i of docs/observers.md §3.4 (delta_i = max "
-                     "|d_i'| from the log, h = 0.01 s, Phi = exp(-(K0 + C0 varpi) h), R_i the trapezoid error of the "
-                     "model force's period mean, by Simpson's rule on the 200 Hz log), proposed controller, case "
-                     "robustness.";
-    ch.paper_value = 0.0;
-    ch.paper_text = "Lemma 2: the observation error reaches a compact set in the prescribed time T";
-    ch.ours = obs.ratio;
-    ch.unit = "(ratio)";
-    ch.tolerance = "ours <= 1";
-    ch.pass = rp.status == sim::RunStatus::kReachedEnd && obs.ratio <= kObserverRatio;
-    std::ostringstream note;
-    note << "Worst at " << obs.worst << "; for t >= 5 s the ratio is " << Num(obs.ratio_after_5s, 3)
-         << ". Bounds B (N, N m): ";
-    for (int a = 0; a < 5; ++a) {
-      note << kFree[a] << " " << Num(obs.bound[static_cast<std::size_t>(a)], 3) << " (delta "
-           << Num(obs.delta[static_cast<std::size_t>(a)], 3) << ", R " << Num(obs.trapezoid[static_cast<std::size_t>(a)], 3)
-           << ", max error " << Num(obs.max_error[static_cast<std::size_t>(a)], 3) << ")" << (a < 4 ? "; " : ". ");
+  output::Json readings_json = output::Json::Object();
+  std::ostringstream md;
+  md << "Every case runs under four readings of how the MPC and the velocity loop are joined (docs page §2, "
+        "\"The MPC-SMC interface\"); checks without a suffix are under the first (the controller's defaults), "
+        "`_ramp`, `_measured` and `_measured_ramp` under the others.\n\n";
+  QpNumbers qn;
+  for (const Reading& rd : readings) {
+    std::vector<scenario::Scenario> sc;
+    std::vector<CaseRuns> cr;
+    std::vector<std::vector<RunNumbers>> nr;
+    for (const auto& f : files) {
+      sc.push_back(LoadStudyScenario(kStudy, f.second, rd.sets));
+      cr.push_back(RunCase(ctx, rd.id + "/" + f.first, sc.back()));
+      CountRuns(cr.back(), &out);
+      nr.push_back(AnalyseCase(cr.back()));
     }
-    note << "Largest error before T: " << Num(obs.max_error_before_T, 3) << ".";
-    ch.note = note.str();
-    out.checks.push_back(ch);
-  }
+    const CaseRuns &rob = cr[0], &roba = cr[1], &tr = cr[2], &line = cr[3], &sine = cr[4], &search = cr[5];
+    const auto &n_rob = nr[0], &n_roba = nr[1], &n_tr = nr[2], &n_line = nr[3], &n_sine = nr[4], &n_search = nr[5];
+    const std::string under = " Reading: " + rd.text + ".";
+    std::vector<Check> checks;
+    checks.push_back(ConvergenceCheck("robustness_convergence_time", "(56) read as forces, case robustness",
+                                      pick(rob, n_rob, kProposed), pick(rob, n_rob, kMpcSmc), pick(rob, n_rob, kMpc)));
+    checks.push_back(ConvergenceCheck("robustness_convergence_time_acceleration_reading",
+                                      "(56) read as accelerations, case robustness_acceleration_reading",
+                                      pick(roba, n_roba, kProposed), pick(roba, n_roba, kMpcSmc),
+                                      pick(roba, n_roba, kMpc)));
+    {
+      const RunNumbers& p = pick(tr, n_tr, kProposed);
+      const RunNumbers& ms = pick(tr, n_tr, kMpcSmc);
+      const RunNumbers& m = pick(tr, n_tr, kMpc);
+      Check ch;
+      ch.name = "transform_reduces_z_overshoot";
+      ch.description = "Largest depth error of the opposite sign to the initial one (the vehicle passing below the "
+                       "desired depth), proposed controller, case transform (58).";
+      ch.paper_text = "\"the overshoot observed in the controller without the transform method is significantly "
+                      "larger\" (Sec. 4.3, Figs. 13-15)";
+      ch.ours = p.z_overshoot;
+      ch.unit = "m";
+      ch.tolerance = "ours < the MPC-SMC overshoot (the same controller without the transform)";
+      ch.pass = p.reached_end && ms.reached_end && p.z_overshoot < ms.z_overshoot;
+      ch.note = "MPC-SMC " + Num(ms.z_overshoot, 3) + " m, MPC " + Num(m.z_overshoot, 3) +
+                " m. Stage switch of the proposed controller at t = " + Num(p.switch_time) + " s.";
+      checks.push_back(ch);
+    }
+    checks.push_back(SavingCheck("optimization_time_saving_line", "line (59, R1)", 31, 48, pick(line, n_line, kProposed),
+                                 pick(line, n_line, kMpcSmc), pick(line, n_line, kMpc),
+                                 "31 % and 48 % less optimization time than MPC-SMC and MPC (line, Fig. 22)"));
+    checks.push_back(SavingCheck("optimization_time_saving_sine", "sine (59, R2)", 27, 38, pick(sine, n_sine, kProposed),
+                                 pick(sine, n_sine, kMpcSmc), pick(sine, n_sine, kMpc),
+                                 "27 % and 38 % less optimization time than MPC-SMC and MPC (sine wave, Fig. 23)"));
+    checks.push_back(SavingCheck("optimization_time_saving_search", "search (60)", 24, 30,
+                                 pick(search, n_search, kProposed), pick(search, n_search, kMpcSmc),
+                                 pick(search, n_search, kMpc),
+                                 "24 % and 30 % less optimization time than MPC-SMC and MPC (searching task, Fig. 28)"));
 
-  // ---- QP cross-check ----
-  const QpNumbers qn = CrossCheckQps(s_rob, rp.log);
-  {
-    Check ch;
-    ch.name = "qp_matches_reference_solvers";
-    ch.description = "Every MPC QP of the proposed controller's robustness run, rebuilt from the log and solved by the "
-                     "active-set solver (cold), Ipopt and NLopt SLSQP (both from zero): the largest excess of the "
-                     "active-set cost W (eq. 25) over either reference solver's, relative to max(1, |W|).";
-    ch.paper_text = "(not in the paper: the paper solves with MATLAB fmincon; this checks our solver on its problems)";
-    ch.ours = std::max(qn.excess_vs_ipopt, qn.excess_vs_slsqp);
-    ch.unit = "(relative)";
-    ch.tolerance = "ours <= 1e-6, every active-set solve solved with violation <= 1e-8, Ipopt solved every QP, the "
-                   "rebuilt QPs reproduce the logged commands to 1e-6";
-    ch.pass = qn.qps > 0 && qn.as_failed == 0 && qn.ipopt_failed == 0 && ch.ours <= kQpCostTolerance &&
-              qn.as_violation <= kQpFeasibility && qn.reconstruction <= kQpReconstruction;
-    std::ostringstream note;
-    note << qn.qps << " QPs (" << qn.diving << " 3-DOF). Reconstruction error " << Num(qn.reconstruction, 3)
-         << "; active-set violation " << Num(qn.as_violation, 3) << "; largest cost excess vs Ipopt "
-         << Num(qn.excess_vs_ipopt, 3) << ", vs SLSQP " << Num(qn.excess_vs_slsqp, 3) << "; SLSQP above the active "
-         << "set by up to " << Num(qn.slsqp_excess, 3) << " (relative), " << qn.slsqp_inaccurate << " roundoff-limited, "
-         << qn.slsqp_failed << " failed; max |x_as - x| " << Num(qn.dx_ipopt, 3) << " (Ipopt), " << Num(qn.dx_slsqp, 3)
-         << " (SLSQP). Total solve time: active set " << Num(qn.t_as * 1e3, 3) << " ms, Ipopt " << Num(qn.t_ipopt * 1e3, 3)
-         << " ms, SLSQP " << Num(qn.t_slsqp * 1e3, 3) << " ms.";
-    ch.note = note.str();
-    out.checks.push_back(ch);
-  }
+    // ---- observer ----
+    const sim::RunResult& rp = rob.results[rob.index(kProposed)];
+    const ObserverNumbers obs = AnalyseObserver(sc[0], rp.log);
+    {
+      Check ch;
+      ch.name = "observer_prescribed_time";
+      ch.description = "Largest ratio over u, v, w, q, r and the control samples t >= T = 0.1 s of |d_hat_i - d_i| to "
+                       "the bound B_i = delta_i h (1 + Phi) / (2 (1 - Phi)) + R_i of docs/observers.md §3.4 (delta_i = "
+                       "max |d_i'| from the log, h = 0.01 s, Phi = exp(-(K0 + C0 varpi) h), R_i the trapezoid error of "
+                       "the model force's period mean, by Simpson's rule on the 200 Hz log), proposed controller, case "
+                       "robustness.";
+      ch.paper_value = 0.0;
+      ch.paper_text = "Lemma 2: the observation error reaches a compact set in the prescribed time T";
+      ch.ours = obs.ratio;
+      ch.unit = "(ratio)";
+      ch.tolerance = "ours <= 1";
+      ch.pass = rp.status == sim::RunStatus::kReachedEnd && obs.ratio <= kObserverRatio;
+      std::ostringstream note;
+      note << "Worst at " << obs.worst << "; for t >= 5 s the ratio is " << Num(obs.ratio_after_5s, 3)
+           << ". Bounds B (N, N m): ";
+      for (int a = 0; a < 5; ++a) {
+        const auto i = static_cast<std::size_t>(a);
+        note << kFree[a] << " " << Num(obs.bound[i], 3) << " (delta " << Num(obs.delta[i], 3) << ", R "
+             << Num(obs.trapezoid[i], 3) << ", max error " << Num(obs.max_error[i], 3) << ")" << (a < 4 ? "; " : ". ");
+      }
+      note << "Largest error before T: " << Num(obs.max_error_before_T, 3) << ".";
+      ch.note = note.str();
+      checks.push_back(ch);
+    }
 
-  // ---- details ----
-  output::Json cases = output::Json::Object();
-  cases.Set("robustness", CaseJson(rob, n_rob));
-  cases.Set("robustness_acceleration_reading", CaseJson(roba, n_roba));
-  cases.Set("transform", CaseJson(tr, n_tr));
-  cases.Set("line", CaseJson(line, n_line));
-  cases.Set("sine", CaseJson(sine, n_sine));
-  cases.Set("search", CaseJson(search, n_search));
-  out.details.Set("cases", cases);
-  output::Json oj = output::Json::Object();
-  oj.Set("ratio", obs.ratio);
-  oj.Set("ratio_after_5s", obs.ratio_after_5s);
-  oj.Set("max_error_before_T", obs.max_error_before_T);
-  for (int a = 0; a < 5; ++a) {
-    output::Json d = output::Json::Object();
-    d.Set("bound", obs.bound[static_cast<std::size_t>(a)]);
-    d.Set("delta", obs.delta[static_cast<std::size_t>(a)]);
-    d.Set("trapezoid", obs.trapezoid[static_cast<std::size_t>(a)]);
-    d.Set("max_error", obs.max_error[static_cast<std::size_t>(a)]);
-    oj.Set(kFree[a], d);
+    // ---- QP cross-check (one run: the first reading's robustness run) ----
+    if (rd.suffix.empty()) {
+      qn = CrossCheckQps(sc[0], rp.log);
+      Check ch;
+      ch.name = "qp_matches_reference_solvers";
+      ch.description = "Every MPC QP of the proposed controller's robustness run, rebuilt from the log and solved by "
+                       "the active-set solver (cold), Ipopt and NLopt SLSQP (both from zero): the largest excess of "
+                       "the active-set cost W (eq. 25) over either reference solver's, relative to max(1, |W|).";
+      ch.paper_text = "(not in the paper: the paper solves with MATLAB fmincon; this checks our solver on its problems)";
+      ch.ours = std::max(qn.excess_vs_ipopt, qn.excess_vs_slsqp);
+      ch.unit = "(relative)";
+      ch.tolerance = "ours <= 1e-6, every active-set solve solved with violation <= 1e-8, Ipopt solved every QP, the "
+                     "rebuilt QPs reproduce the logged commands to 1e-6";
+      ch.pass = qn.qps > 0 && qn.as_failed == 0 && qn.ipopt_failed == 0 && ch.ours <= kQpCostTolerance &&
+                qn.as_violation <= kQpFeasibility && qn.reconstruction <= kQpReconstruction;
+      std::ostringstream note;
+      note << qn.qps << " QPs (" << qn.diving << " 3-DOF). Reconstruction error " << Num(qn.reconstruction, 3)
+           << "; active-set violation " << Num(qn.as_violation, 3) << "; largest cost excess vs Ipopt "
+           << Num(qn.excess_vs_ipopt, 3) << ", vs SLSQP " << Num(qn.excess_vs_slsqp, 3) << "; SLSQP above the active "
+           << "set by up to " << Num(qn.slsqp_excess, 3) << " (relative), " << qn.slsqp_inaccurate
+           << " roundoff-limited, " << qn.slsqp_failed << " failed; max |x_as - x| " << Num(qn.dx_ipopt, 3)
+           << " (Ipopt), " << Num(qn.dx_slsqp, 3) << " (SLSQP). Total solve time: active set "
+           << Num(qn.t_as * 1e3, 3) << " ms, Ipopt " << Num(qn.t_ipopt * 1e3, 3) << " ms, SLSQP "
+           << Num(qn.t_slsqp * 1e3, 3) << " ms.";
+      ch.note = note.str();
+      checks.push_back(ch);
+    }
+    for (Check& ch : checks) {
+      ch.name += rd.suffix;
+      ch.description += under;
+      out.checks.push_back(ch);
+    }
+
+    // ---- details ----
+    output::Json cases = output::Json::Object();
+    for (std::size_t i = 0; i < files.size(); ++i) cases.Set(files[i].first, CaseJson(cr[i], nr[i]));
+    output::Json oj = output::Json::Object();
+    oj.Set("ratio", obs.ratio);
+    oj.Set("ratio_after_5s", obs.ratio_after_5s);
+    oj.Set("max_error_before_T", obs.max_error_before_T);
+    for (int a = 0; a < 5; ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      output::Json d = output::Json::Object();
+      d.Set("bound", obs.bound[i]);
+      d.Set("delta", obs.delta[i]);
+      d.Set("trapezoid", obs.trapezoid[i]);
+      d.Set("max_error", obs.max_error[i]);
+      oj.Set(kFree[a], d);
+    }
+    output::Json rj = output::Json::Object();
+    rj.Set("reading", rd.text);
+    rj.Set("cases", cases);
+    rj.Set("observer", oj);
+    readings_json.Set(rd.id, rj);
+
+    // ---- report body ----
+    md << "# Reading `" << rd.id << "`: " << rd.text << "\n\n";
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      md << "## " << titles[i] << " (case `" << cr[i].name << "`)\n\n";
+      if (rd.suffix.empty()) {
+        for (const auto& e : sc[i].EffectSummary()) md << "- " << e << "\n";
+        md << "\n";
+      }
+      CaseTable(md, cr[i], nr[i]);
+      md << FigureLines(Figures(ctx, cr[i], i < 2)) << "\n";
+    }
   }
-  out.details.Set("observer", oj);
+  out.details.Set("readings", readings_json);
   output::Json qj = output::Json::Object();
   qj.Set("qps", static_cast<unsigned long long>(qn.qps));
   qj.Set("qps_three_dof", static_cast<unsigned long long>(qn.diving));
@@ -597,27 +660,12 @@ StudyContent RunStateTransformMpc(const StudyContext& ctx) {
   qj.Set("slsqp_failed", static_cast<unsigned long long>(qn.slsqp_failed));
   qj.Set("slsqp_roundoff_limited", static_cast<unsigned long long>(qn.slsqp_inaccurate));
   out.details.Set("qp_cross_check", qj);
-
-  // ---- report body ----
-  std::ostringstream md;
-  const auto section = [&](const std::string& title, const scenario::Scenario& s, const CaseRuns& c,
-                           const std::vector<RunNumbers>& n, bool observer) {
-    md << "## " << title << " (case `" << c.name << "`)\n\n";
-    for (const auto& e : s.EffectSummary()) md << "- " << e << "\n";
-    md << "\n";
-    CaseTable(md, c, n);
-    md << FigureLines(Figures(ctx, c, observer)) << "\n";
-  };
-  section("Robustness test (57), D1 + D2 as forces", s_rob, rob, n_rob, true);
-  section("Robustness test (57), D1 + D2 as accelerations", s_roba, roba, n_roba, true);
-  section("Transform method test (58)", s_tr, tr, n_tr, false);
-  section("Diving experiment, line (59 R1)", s_line, line, n_line, false);
-  section("Diving experiment, sine (59 R2)", s_sine, sine, n_sine, false);
-  section("Underwater searching task (60)", s_search, search, n_search, false);
-  md << "## Where we differ from the paper, and why\n\n"
+  md << "# Where we differ from the paper, and why\n\n"
      << "- **Readings.** Missions (57)-(60) and the disturbances (56) are garbled in the extraction (lost minus signs, "
         "subscripts and the variable t); docs/studies/state-transform-mpc.md §2 gives the text and our reading of each. "
-        "The disturbance units are ambiguous, so (56) is run under two readings (forces; accelerations).\n"
+        "The disturbance units are ambiguous, so (56) is run under two readings (forces; accelerations), and the "
+        "paper does not say how the MPC's output becomes the velocity loop's v_d and v_d', so four readings of that "
+        "interface are run.\n"
      << "- **Optimization time** is our compute time per MPC step with our active-set solver (microseconds), not "
         "MATLAB fmincon's; the saving comes from the QP size (15 vs 25 variables) and the number of active "
         "constraints, so its size is not expected to match the paper's percentages; its sign is.\n"

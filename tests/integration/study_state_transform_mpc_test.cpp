@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "test_utilities/cli_runner.hpp"
 #include "uvtrack/study/study.hpp"
@@ -21,7 +22,7 @@ TEST(StudyStateTransformMpc, RunsEveryCaseAndTheSolverCrossCheckHolds) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("state-transform-mpc", out, opt);
-  EXPECT_EQ(o.runs, 18u);
+  EXPECT_EQ(o.runs, 72u);  // 6 cases x 3 controllers x 4 readings of the MPC-SMC interface
   EXPECT_EQ(o.diverged_runs, 0u);
   for (const char* name :
        {"robustness_convergence_time", "robustness_convergence_time_acceleration_reading", "transform_reduces_z_overshoot",
@@ -30,6 +31,10 @@ TEST(StudyStateTransformMpc, RunsEveryCaseAndTheSolverCrossCheckHolds) {
     ASSERT_NE(o.Find(name), nullptr) << name;
     EXPECT_FALSE(o.Find(name)->tolerance.empty()) << name;
     EXPECT_FALSE(o.Find(name)->paper_text.empty()) << name;
+  }
+  for (const char* suffix : {"_ramp", "_measured", "_measured_ramp"}) {
+    EXPECT_NE(o.Find(std::string("robustness_convergence_time") + suffix), nullptr) << suffix;
+    EXPECT_NE(o.Find(std::string("observer_prescribed_time") + suffix), nullptr) << suffix;
   }
   // Deterministic (not timing) values are finite.
   for (const char* name : {"transform_reduces_z_overshoot", "observer_prescribed_time", "qp_matches_reference_solvers"}) {
@@ -40,8 +45,8 @@ TEST(StudyStateTransformMpc, RunsEveryCaseAndTheSolverCrossCheckHolds) {
   const std::string json = testing::ReadFile(out / "report.json");
   EXPECT_NE(json.find("\"study\": \"state-transform-mpc\""), std::string::npos);
   EXPECT_NE(json.find("\"qp_cross_check\""), std::string::npos);
-  for (const char* f : {"report.md", "runs/robustness/proposed/log.csv", "runs/transform/mpc_smc/log.csv",
-                        "runs/search/mpc/metrics.json", "runs/line/resolved_scenario.yaml"}) {
+  for (const char* f : {"report.md", "runs/hold_command/robustness/proposed/log.csv", "runs/ramp_command/transform/mpc_smc/log.csv",
+                        "runs/ramp_measured/search/mpc/metrics.json", "runs/hold_measured/line/resolved_scenario.yaml"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
 }

@@ -56,4 +56,4 @@ controllers:
 # The paper gives no duration or control period: two periods of the sinusoid; the velocity loop at
 # 100 Hz (the MPC at T = 0.1 s); the plant at 200 Hz so that the observer check can resolve the
 # period means of the model force (docs/studies/state-transform-mpc.md §3).
-simulation: {dt: 0.005, control_period: 0.01, duration: 50}
+simulation: {dt: 0.005, control_period: 0.01, log_period: 0.005, duration: 50}
