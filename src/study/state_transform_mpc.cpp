@@ -56,6 +56,7 @@ struct RunNumbers {
   double mpc_time_us = std::nan("");  // mean compute time of a control step with an MPC solve
   double mpc_time_diving_us = std::nan(""), mpc_time_searching_us = std::nan("");
   std::size_t mpc_samples = 0, diving_samples = 0, fallbacks = 0;
+  double mean_iterations = std::nan("");  // active-set iterations per MPC solve (deterministic)
   double switch_time = std::nan("");
   bool reached_end = false;
 };
@@ -115,7 +116,8 @@ RunNumbers Analyse(const sim::RunResult& r) {
   const auto& fallback = log.column("tel.outer.fallback");
   const auto& stage = log.column("tel.outer.stage");
   const auto& ns = log.column("compute_ns");
-  double sum = 0.0, sum_d = 0.0, sum_s = 0.0;
+  const auto& iters = log.column("tel.outer.qp_iterations");
+  double sum = 0.0, sum_d = 0.0, sum_s = 0.0, sum_it = 0.0;
   std::size_t n_s = 0;
   for (std::size_t i : ControlRows(log)) {
     if (std::isnan(n.switch_time) && stage[i] == 2.0 && stage.front() == 1.0) n.switch_time = t[i];
@@ -123,6 +125,7 @@ RunNumbers Analyse(const sim::RunResult& r) {
     ++n.mpc_samples;
     n.fallbacks += fallback[i] >= 1.0 ? 1 : 0;
     sum += ns[i];
+    sum_it += iters[i];
     if (stage[i] == 1.0) {
       ++n.diving_samples;
       sum_d += ns[i];
@@ -132,6 +135,7 @@ RunNumbers Analyse(const sim::RunResult& r) {
     }
   }
   if (n.mpc_samples) n.mpc_time_us = 1e-3 * sum / static_cast<double>(n.mpc_samples);
+  if (n.mpc_samples) n.mean_iterations = sum_it / static_cast<double>(n.mpc_samples);
   if (n.diving_samples) n.mpc_time_diving_us = 1e-3 * sum_d / static_cast<double>(n.diving_samples);
   if (n_s) n.mpc_time_searching_us = 1e-3 * sum_s / static_cast<double>(n_s);
   return n;
@@ -337,6 +341,8 @@ Check SavingCheck(const std::string& name, const std::string& case_name, double 
   if (p.diving_samples) note << ", " << Us(p.mpc_time_diving_us) << " there";
   if (p.mpc_samples > p.diving_samples) note << ", " << Us(p.mpc_time_searching_us) << " in the 5-DOF stage";
   note << "), MPC-SMC " << Us(ms.mpc_time_us) << ", MPC " << Us(m.mpc_time_us)
+       << ". Active-set iterations per solve (deterministic): proposed " << Num(p.mean_iterations, 3) << ", MPC-SMC "
+       << Num(ms.mean_iterations, 3) << ", MPC " << Num(m.mean_iterations, 3)
        << ". Wall-clock times: they vary between runs and machines; the sign is what the check tests.";
   ch.note = note.str();
   return ch;
@@ -401,6 +407,7 @@ output::Json CaseJson(const CaseRuns& c, const std::vector<RunNumbers>& nums) {
     r.Set("mpc_step_diving_mean_us", n.mpc_time_diving_us);
     r.Set("mpc_step_searching_mean_us", n.mpc_time_searching_us);
     r.Set("mpc_solves", static_cast<unsigned long long>(n.mpc_samples));
+    r.Set("qp_iterations_mean", n.mean_iterations);
     r.Set("mpc_solves_diving", static_cast<unsigned long long>(n.diving_samples));
     r.Set("fallbacks", static_cast<unsigned long long>(n.fallbacks));
     r.Set("stage_switch_s", n.switch_time);
