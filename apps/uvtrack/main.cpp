@@ -343,6 +343,7 @@ int main(int argc, char** argv) {
     if (*reproduce) return Reproduce(study_name, out_dir, list_studies, no_plots, quiet, fail_on_check);
 
     const scenario::Scenario s = scenario::Scenario::Load(scenario_file, sets);
+    for (const auto& w : s.warnings()) std::cerr << "warning: " << w << "\n";
     if (*validate) {
       std::cout << s.ResolvedYaml();
       if (!quiet) PrintEffects(s);

@@ -44,6 +44,8 @@ struct Scenario::Impl {
   model::VehicleParams plant;
   model::PerturbationFactors perturbation_factors;
   std::shared_ptr<const sim::Plant> plant_system;
+  /// Accepted but suspicious input ("file:line:col: key: what"), for the CLI to print.
+  std::vector<std::string> warnings;
 
   const SourceMap& map() const { return spec.source ? spec.source->map : no_source_map; }
   const SourceMap& actuation_map() const {
@@ -380,6 +382,19 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   if (std::abs(s.initial_state.rpy[1]) >= 1.5707963267948966) {
     map.Fail("initial_state.attitude", "initial pitch must be inside (-pi/2, pi/2)");
   }
+  // Angles are radians: a magnitude above 2 pi is legal but almost always degrees written as radians.
+  const auto check_angles = [&](const Vector3& rpy, const std::string& key) {
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(rpy[i]) > 2.0 * 3.14159265358979323846) {
+        impl->warnings.push_back(map.Format(
+            key, std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw") + " = " + FormatNumber(rpy[i], 6) +
+                     " rad is more than 2 pi (" + FormatNumber(rpy[i] * 180.0 / 3.14159265358979323846, 6) +
+                     " deg); angles are in radians: was it meant in degrees?"));
+      }
+    }
+  };
+  check_angles(s.initial_state.rpy, "initial_state.attitude");
+  if (s.reference.attitude == reference::AttitudeMode::kFixed) check_angles(s.reference.fixed_attitude, "reference.fixed_attitude");
 
   CheckControllerNames(s.controllers, map);
   control::ControllerBuildContext bctx;
@@ -516,6 +531,8 @@ std::string Scenario::ResolvedYaml() const {
   }
   return header + EmitYaml(root);
 }
+
+const std::vector<std::string>& Scenario::warnings() const { return impl_->warnings; }
 
 std::vector<std::string> Scenario::EffectSummary() const {
   std::vector<std::string> out;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/common/format.hpp"
 #include "uvtrack/math/rotations.hpp"
 #include "uvtrack/sim/plant_state.hpp"
 
@@ -32,6 +33,7 @@ std::string_view ToString(RunStatus s) {
     case RunStatus::kReachedEnd: return "reached_end";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kStopped: return "stopped";
+    case RunStatus::kBoundReached: return "bound_reached";
   }
   return "unknown";
 }
@@ -275,17 +277,20 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
       result.status = RunStatus::kDiverged;
       result.reason = "state became NaN/Inf at t = " + std::to_string(t) + " s";
     } else if (bound == BoundViolation::kDistance) {
-      result.status = RunStatus::kDiverged;
-      result.reason = "vehicle left the bound max_distance = " + std::to_string(config_.max_distance) + " m at t = " +
-                      std::to_string(t) + " s";
+      result.status = RunStatus::kBoundReached;
+      result.reason = "the vehicle went farther than simulation.max_distance = " + FormatNumber(config_.max_distance, 6) +
+                      " m from its initial position at t = " + FormatNumber(t, 6) +
+                      " s; raise simulation.max_distance if the mission goes that far";
     } else if (bound == BoundViolation::kSpeed) {
-      result.status = RunStatus::kDiverged;
-      result.reason = "linear speed exceeded max_speed = " + std::to_string(config_.max_speed) + " m/s at t = " +
-                      std::to_string(t) + " s";
+      result.status = RunStatus::kBoundReached;
+      result.reason = "the linear speed |(u, v, w)| exceeded simulation.max_speed = " +
+                      FormatNumber(config_.max_speed, 6) + " m/s at t = " + FormatNumber(t, 6) +
+                      " s; raise simulation.max_speed if the vehicle may go that fast";
     } else if (bound == BoundViolation::kAngularRate) {
-      result.status = RunStatus::kDiverged;
-      result.reason = "angular rate exceeded max_angular_rate = " + std::to_string(config_.max_angular_rate) +
-                      " rad/s at t = " + std::to_string(t) + " s";
+      result.status = RunStatus::kBoundReached;
+      result.reason = "the angular rate |(p, q, r)| exceeded simulation.max_angular_rate = " +
+                      FormatNumber(config_.max_angular_rate, 6) + " rad/s at t = " + FormatNumber(t, 6) +
+                      " s; raise simulation.max_angular_rate if the vehicle may turn that fast";
     } else if (HasLockedRotation(locked) && math::PitchIsSingular(meas.rpy[1], 1e-2)) {
       result.status = RunStatus::kDiverged;
       result.reason = "pitch reached the Euler singularity (|theta| -> 90 deg) of a model with locked rotational "

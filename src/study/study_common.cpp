@@ -29,7 +29,7 @@ std::size_t CaseRuns::index(const std::string& controller) const {
 
 void CountRuns(const CaseRuns& c, StudyContent* out) {
   out->runs += c.results.size();
-  for (const auto& r : c.results) out->diverged_runs += r.status == sim::RunStatus::kDiverged ? 1 : 0;
+  for (const auto& r : c.results) out->diverged_runs += r.status != sim::RunStatus::kReachedEnd ? 1 : 0;
 }
 
 sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i) {

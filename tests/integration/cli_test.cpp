@@ -898,6 +898,18 @@ TEST_F(CliTest, ValidatePrintsTheResolvedScenario) {
   EXPECT_TRUE(v2.err.empty()) << "-q prints nothing on stderr\n" << v2.Describe();
 }
 
+// Issue 14 item 9: 90 "rad" is accepted (valid input) but warned about at its location.
+TEST_F(CliTest, AnAngleAboveTwoPiIsWarnedAboutWithItsLocation) {
+  const fs::path f = Write(kBase + "initial_state: {position: [0, 0, 1], attitude: [0, 0, 90]}\n");
+  const CliResult v = RunCli({"validate", f.string(), "-q"});
+  ASSERT_EQ(v.exit_code, 0) << v.Describe();
+  EXPECT_TRUE(Contains(v.err, "warning: ")) << v.Describe();
+  EXPECT_TRUE(Contains(v.err, "initial_state.attitude: yaw = 90 rad is more than 2 pi (5156.62 deg)")) << v.Describe();
+  EXPECT_TRUE(Contains(v.err, f.filename().string() + ":")) << "names the file\n" << v.Describe();
+  const CliResult ok = RunCli({"validate", Write(kBase + "initial_state: {attitude: [0, 0, 3]}\n", "ok.yaml").string(), "-q"});
+  EXPECT_FALSE(Contains(ok.err, "warning")) << ok.Describe();
+}
+
 TEST_F(CliTest, ListVehiclesListsEveryShippedVehicle) {
   const CliResult r = RunCli({"list", "vehicles"});
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
@@ -1006,8 +1018,11 @@ TEST_F(CliTest, DivergingRunExitsThreeAndWritesItsResults) {
   const fs::path f = Write(DivergingScenario());
   const CliResult r = RunCli({"run", f.string(), "--controller", "pid", "--out", Out().string(), "--no-plots"});
   EXPECT_EQ(r.exit_code, 3) << r.Describe();
-  EXPECT_TRUE(Contains(r.err, "run 'pid' diverged")) << r.Describe();
-  EXPECT_TRUE(Contains(r.out, "diverged")) << "the metrics table shows the status\n" << r.Describe();
+  // The unstable loop is caught by the default speed/rate bounds: status bound_reached, and the
+  // reason names the key (issue 14 item 12).
+  EXPECT_TRUE(Contains(r.err, "run 'pid' bound_reached: ")) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "simulation.max_")) << r.Describe();
+  EXPECT_TRUE(Contains(r.out, "bound_reached")) << "the metrics table shows the status\n" << r.Describe();
   ASSERT_EQ(ListDir(Out()), (std::vector<std::string>{"log.csv", "metrics.json", "resolved_scenario.yaml"}));
   const sim::Log log = output::ReadLogCsv(Out() / "log.csv");
   ASSERT_GE(log.rows(), 2u);
@@ -1015,7 +1030,7 @@ TEST_F(CliTest, DivergingRunExitsThreeAndWritesItsResults) {
   EXPECT_GT(t_last, 0.0);
   EXPECT_LT(t_last, 3.0) << "the log stops at the divergence";
   const std::string metrics = ReadFile(Out() / "metrics.json");
-  EXPECT_TRUE(Contains(metrics, "\"status\": \"diverged\"")) << metrics;
+  EXPECT_TRUE(Contains(metrics, "\"status\": \"bound_reached\"")) << metrics;
   EXPECT_TRUE(Contains(metrics, "\"reason\": ")) << metrics;
 }
 
@@ -1032,7 +1047,7 @@ TEST_F(CliTest, CompareWithExceededSpeedBoundExitsThreeAndWritesEveryRun) {
     SCOPED_TRACE(c);
     EXPECT_TRUE(fs::exists(Out() / c / "log.csv"));
     EXPECT_LT(LastValue(Out() / c / "log.csv", "t"), 3.0);
-    EXPECT_TRUE(Contains(ReadFile(Out() / c / "metrics.json"), "\"status\": \"diverged\""));
+    EXPECT_TRUE(Contains(ReadFile(Out() / c / "metrics.json"), "\"status\": \"bound_reached\""));
   }
   EXPECT_TRUE(fs::exists(Out() / "resolved_scenario.yaml"));
 }

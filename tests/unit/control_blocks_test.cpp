@@ -285,7 +285,8 @@ TEST(ControlBlocks, FiveDofModelRejectsCoupledOrInvalidModels) {
   model::VehicleParams p = scenario::LoadVehicle("seed4_auv").params;
   p.M_RB_override(0, 4) = p.M_RB_override(4, 0) = 10.0;
   const std::string m = ErrorOf([&] { model::FiveDofModelOf(p, "seed9"); });
-  EXPECT_EQ(m.rfind("seed9: the mass matrix", 0), 0u) << m;
+  EXPECT_EQ(m.rfind("seed9: the 5-DOF model of eq. (2) has a diagonal mass matrix", 0), 0u) << m;
+  EXPECT_NE(m.find("nominal_overrides: {rigid_body: {mass_matrix: "), std::string::npos) << m;  // the fix
   EXPECT_NE(m.find("(surge, pitch)"), std::string::npos) << m;
   ErrorOf([] { model::FiveDofModelOf(model::VehicleParams{}, "seed9"); });  // not physical
   model::FiveDofModel f = model::FiveDofModelOf(scenario::LoadVehicle("seed4_auv").params, "t");

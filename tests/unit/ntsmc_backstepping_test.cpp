@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "test_utilities/alloc_counter.hpp"
@@ -382,7 +383,7 @@ TEST(NtsmcBackstepping, LiteralDynamicGainsDivergeOnSeed3Auv) {
   control::NtsmcBacksteppingParams g;
   g.ntsmc.kinematic_coupling = false;
   const auto r = RunSeed3Helix(60.0, g);
-  EXPECT_EQ(r.status, sim::RunStatus::kDiverged);
+  EXPECT_NE(r.status, sim::RunStatus::kReachedEnd);  // stopped by the speed/rate bounds or non-finite
   EXPECT_LT(r.t_end, 5.0);
 }
 
@@ -408,6 +409,39 @@ TEST(NtsmcBackstepping, SignSwitchingAlsoConvergesButChatters) {
   const double tv_smooth = variation(rs.log), tv_sign = variation(rg.log);
   std::cout << "[seed3] TV(tau_q) [40,60] s: tanh " << tv_smooth << " sign " << tv_sign << "\n";
   EXPECT_GT(tv_sign, 100.0 * tv_smooth);
+}
+
+TEST(NtsmcBackstepping, ACoupledVehicleGetsTheExactOverrideThatRunsIt) {
+  // remus100_prestero couples surge-pitch (m z_g) and sway-yaw / heave-pitch (Y_rdot, Z_qdot): the
+  // 5-DOF model of eq. (2) cannot take it as is. The error prints the nominal_overrides that give the
+  // controller the same diagonal; pasted into the scenario, it loads and runs.
+  const auto text = [](const std::string& overrides) {
+    return "name: coupled\nvehicle: remus100_prestero\nlocked_dofs: [roll]\n"
+           "actuation: {type: generalized_force, dofs: [surge, pitch, yaw]}\n"
+           "reference: {attitude: from_velocity, trajectory: {type: straight_line, start: [0, 0, 0], velocity: [1.5, 0, 0]}}\n"
+           "controllers:\n  - name: n\n    type: ntsmc_backstepping\n" + overrides +
+           "simulation: {dt: 0.01, duration: 2}\n";
+  };
+  std::string message;
+  try {
+    const scenario::Scenario s = scenario::Scenario::FromText(text(""), "coupled.yaml", ".");
+    (void)s.Build(0);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  ASSERT_NE(message.find("nominal_overrides: {"), std::string::npos) << message;
+  EXPECT_NE(message.find("couples"), std::string::npos) << message;
+  const std::size_t a = message.find("nominal_overrides: {") + std::string("nominal_overrides: ").size();
+  const std::size_t b = message.find("} (the off-diagonal", a);
+  ASSERT_NE(b, std::string::npos) << message;
+  const std::string overrides = "    nominal_overrides: " + message.substr(a, b + 1 - a) + "\n";
+  const scenario::Scenario s = scenario::Scenario::FromText(text(overrides), "coupled.yaml", ".");
+  const scenario::RunSetup r = s.Build(0);
+  const sim::RunResult run = r.simulator->Run(r.initial_state, r.seed);
+  EXPECT_EQ(run.status, sim::RunStatus::kReachedEnd) << run.reason;
+  // m1 = m - X_udot = 30.48 + 0.93 kg and m6 = I_zz - N_rdot = 3.45 + 4.88 kg m^2 appear in the override.
+  EXPECT_NE(overrides.find("30.48"), std::string::npos) << overrides;
+  EXPECT_NE(overrides.find("4.88"), std::string::npos) << overrides;
 }
 
 }  // namespace

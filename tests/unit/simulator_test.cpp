@@ -247,11 +247,28 @@ TEST(SimulatorTest, DivergenceStopsWithStatusAndKeepsTheLog) {
   cfg.max_speed = 5.0;
   auto s = MakeSim(Sphere(), std::make_shared<ConstantForceController>(tau), cfg);
   const auto r = s->Run({}, 1);
-  EXPECT_EQ(r.status, sim::RunStatus::kDiverged);
-  EXPECT_NE(r.reason.find("max_speed"), std::string::npos);
+  // A configured bound is its own status, and the reason names the key to change.
+  EXPECT_EQ(r.status, sim::RunStatus::kBoundReached);
+  EXPECT_EQ(sim::ToString(r.status), "bound_reached");
+  EXPECT_NE(r.reason.find("simulation.max_speed = 5 m/s"), std::string::npos) << r.reason;
   EXPECT_LT(r.t_end, 100.0);
   EXPECT_GT(r.log.rows(), 2u);
   EXPECT_NEAR(r.log.column("t").back(), r.t_end, 1e-9 + 0.01);
+}
+
+TEST(SimulatorTest, LeavingMaxDistanceIsBoundReachedAndNamesTheKey) {
+  // A long survey that passes the default 10 km is not a divergence: the status says a configured
+  // bound stopped it, and the reason says which key to raise.
+  Vector6 tau = Vector6::Zero();
+  tau[0] = 1e4;
+  sim::SimulationConfig cfg{0.01, 0.01, 100.0};
+  cfg.max_distance = 3.0;
+  auto s = MakeSim(Sphere(), std::make_shared<ConstantForceController>(tau), cfg);
+  const auto r = s->Run({}, 1);
+  EXPECT_EQ(r.status, sim::RunStatus::kBoundReached);
+  EXPECT_NE(r.reason.find("simulation.max_distance = 3 m"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("raise simulation.max_distance"), std::string::npos) << r.reason;
+  EXPECT_LT(r.t_end, 100.0);
 }
 
 TEST(SimulatorTest, DisturbanceWindowsApplyExactly) {

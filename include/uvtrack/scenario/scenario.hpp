@@ -198,6 +198,9 @@ class Scenario {
   std::string ResolvedYaml() const;
   /// Human-readable list of the effects that are on (current, disturbances, perturbation, locks).
   std::vector<std::string> EffectSummary() const;
+  /// Input that is valid but probably not what was meant (e.g. an angle above 2 pi rad), as
+  /// "file:line:col: key: what"; the CLI prints them as warnings. Empty for most scenarios.
+  const std::vector<std::string>& warnings() const;
   /// The plant of the scenario's own seed (model, actuation and environment as built).
   const model::VehicleParams& plant_params() const;
   const sim::Plant& plant() const;

@@ -60,7 +60,10 @@ struct InitialState {
   }
 };
 
-enum class RunStatus { kReachedEnd, kDiverged, kStopped };
+/// How a run ended: reached its duration; diverged (non-finite state or controller output, the
+/// Euler singularity of a locked-rotation model); stopped at one of the configured bounds
+/// (simulation.max_distance, max_speed, max_angular_rate: the reason names the key); stopped by a caller.
+enum class RunStatus { kReachedEnd, kDiverged, kStopped, kBoundReached };
 std::string_view ToString(RunStatus s);
 
 struct RunResult {
