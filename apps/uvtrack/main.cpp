@@ -3,6 +3,7 @@
 // written), 4 `reproduce --fail-on-check` and a check failed (the report is written),
 // 1 unexpected internal error.
 #include <CLI/CLI.hpp>
+#include <signal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "uvtrack/actuation/actuation.hpp"
+#include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/estimation/cross_validation.hpp"
@@ -251,7 +253,29 @@ int Reproduce(const std::string& name, const std::string& out_dir, bool list, bo
 
 }  // namespace
 
+/// Ctrl-C / SIGTERM: ask the library to stop (the running simulation stops at its next step and no
+/// result folder is committed; the staging folder is removed). One-shot (SA_RESETHAND): a second
+/// signal terminates at once.
+void OnSignal(int sig) { uvtrack::RequestCancel(sig); }
+
+void InstallSignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int InterruptedExit() {
+  const int sig = uvtrack::CancelSignal();
+  std::cerr << "interrupted by signal " << sig << " (" << (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "?")
+            << "): stopped; nothing was written (the staging folder was removed)\n";
+  return 128 + sig;
+}
+
 int main(int argc, char** argv) {
+  InstallSignalHandlers();
   CLI::App app{"uvtrack: trajectory-tracking control of underwater vehicles"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "uvtrack 0.1.0");
@@ -381,10 +405,14 @@ int main(int argc, char** argv) {
     std::cout << scenario::MetricsTable(sums, false);
     std::cout << "results written to " << out_dir << "\n";
     return Report(sums);
+  } catch (const uvtrack::Interrupted&) {
+    return InterruptedExit();
   } catch (const uvtrack::Error& e) {
+    if (uvtrack::CancelRequested()) return InterruptedExit();  // e.g. gnuplot killed by the same Ctrl-C
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
+    if (uvtrack::CancelRequested()) return InterruptedExit();
     std::cerr << "internal error: " << e.what() << "\n";
     return 1;
   }

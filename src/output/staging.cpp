@@ -5,6 +5,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 
 namespace uvtrack::output {
@@ -92,6 +93,8 @@ StagedDirectory::~StagedDirectory() {
 }
 
 void StagedDirectory::Commit() {
+  // After Ctrl-C / SIGTERM nothing is committed: the destructor removes the staging folder.
+  if (CancelRequested()) throw Interrupted(CancelSignal());
   std::error_code ec;
   fs::remove_all(out_, ec);
   fs::rename(dir_, out_, ec);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/math/rotations.hpp"
@@ -295,6 +296,10 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
       result.status = RunStatus::kDiverged;
       result.reason = "pitch reached the Euler singularity (|theta| -> 90 deg) of a model with locked rotational "
                       "DOFs at t = " + std::to_string(t) + " s";
+    }
+    if (result.status == RunStatus::kReachedEnd && CancelRequested()) {
+      result.status = RunStatus::kStopped;
+      result.reason = "interrupted (signal " + std::to_string(CancelSignal()) + ") at t = " + FormatNumber(t, 6) + " s";
     }
     if (result.status != RunStatus::kReachedEnd) break;
 

@@ -1,4 +1,5 @@
 #include "study/study_internal.hpp"
+#include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/staging.hpp"
@@ -50,6 +51,7 @@ CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const sc
                              << std::flush;
     }
     sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
+    if (CancelRequested()) throw Interrupted(CancelSignal());  // Ctrl-C: no analysis, nothing committed
     scenario::RunSummary sum = scenario::Summarize(s, setup, r, 0.0);
     const fs::path rd = dir / sum.controller;
     fs::create_directories(rd);

@@ -14,6 +14,8 @@
 //
 // Tests marked "Regression:" guard defects that this file found and that were fixed in src/.
 #include <gtest/gtest.h>
+
+#include <csignal>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -553,7 +555,8 @@ TEST_F(CliTest, MalformedSetKeyPathsAreRefused) {
 }
 
 /// A hang fails these tests within 30 s instead of the default 120 s.
-const CliOptions kShortTimeout{.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30};
+const CliOptions kShortTimeout{.cwd = std::nullopt, .env = {}, .clear_data_dir = true, .timeout_seconds = 30,
+                               .signal_after_seconds = 0.0, .signal_number = 0};
 
 TEST_F(CliTest, OutAtTheRootOrEmptyOrTooLongIsRefused) {
   const fs::path f = Write(kBase);
@@ -1050,6 +1053,26 @@ TEST_F(CliTest, CompareWithExceededSpeedBoundExitsThreeAndWritesEveryRun) {
     EXPECT_TRUE(Contains(ReadFile(Out() / c / "metrics.json"), "\"status\": \"bound_reached\""));
   }
   EXPECT_TRUE(fs::exists(Out() / "resolved_scenario.yaml"));
+}
+
+// Issue 14 item 11: Ctrl-C or SIGTERM while working leaves nothing behind: no result folder, no
+// ".NAME.partial-PID" staging folder; the exit code is 128 + the signal and stderr says so. The
+// study takes tens of seconds; the signal comes after 2 s.
+TEST_F(CliTest, InterruptedRunLeavesNoPartialFolder) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig);
+    const fs::path out = Out() / ("interrupted_" + std::to_string(sig));
+    CliOptions o;
+    o.signal_after_seconds = 2.0;
+    o.signal_number = sig;
+    const CliResult r = RunCli({"reproduce", "state-transform-mpc", "--out", out.string(), "--no-plots", "-q"}, o);
+    EXPECT_EQ(r.exit_code, 128 + sig) << r.Describe();
+    EXPECT_FALSE(r.signaled) << "the handler exits, not the signal\n" << r.Describe();
+    EXPECT_TRUE(Contains(r.err, "interrupted by signal")) << r.Describe();
+    EXPECT_TRUE(Contains(r.err, "nothing was written")) << r.Describe();
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& name : ListDir(Out())) EXPECT_EQ(name.find(".partial-"), std::string::npos) << name;
+  }
 }
 
 }  // namespace

@@ -108,10 +108,17 @@ CliResult RunCli(const std::vector<std::string>& args, const CliOptions& options
   // is a safety net far above any test's run time, not a timing assertion.
   int status = 0;
   bool timed_out = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(options.timeout_seconds);
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::seconds(options.timeout_seconds);
+  bool signal_sent = false;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
+    if (!signal_sent && options.signal_after_seconds > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= options.signal_after_seconds) {
+      kill(pid, options.signal_number);
+      signal_sent = true;
+    }
     if (w < 0 && errno != EINTR) throw std::runtime_error(std::string("RunCli: waitpid: ") + std::strerror(errno));
     if (!timed_out && std::chrono::steady_clock::now() > deadline) {
       kill(pid, SIGKILL);

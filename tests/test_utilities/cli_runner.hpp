@@ -41,6 +41,10 @@ struct CliOptions {
   /// The child is killed (SIGKILL) after this many seconds so that a hang fails the test instead
   /// of blocking the test binary. A safety net, not a timing assertion.
   int timeout_seconds = 120;
+  /// When > 0: send `signal_number` to the child after this many seconds (Ctrl-C / SIGTERM tests;
+  /// the child must still be busy then, so use work that takes far longer).
+  double signal_after_seconds = 0.0;
+  int signal_number = 0;
 };
 
 /// Runs `CliPath() args...` and waits for it. Throws std::runtime_error when the child cannot be started.

@@ -29,7 +29,8 @@ class StagedDirectory {
   const std::filesystem::path& dir() const { return dir_; }
   /// The final destination (absolute, normalised).
   const std::filesystem::path& destination() const { return out_; }
-  /// Replaces the destination with the staged folder.
+  /// Replaces the destination with the staged folder. Throws uvtrack::Interrupted (and commits
+  /// nothing) once cancellation was requested (common/cancel.hpp).
   void Commit();
 
  private:
