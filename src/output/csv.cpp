@@ -47,7 +47,7 @@ void AppendHeaderField(std::string* out, std::string_view name) {
 
 void WriteChunk(std::FILE* f, const std::string& buf, const std::filesystem::path& path) {
   if (!buf.empty() && std::fwrite(buf.data(), 1, buf.size(), f) != buf.size()) {
-    throw Error("cannot write " + path.string() + ": " + std::strerror(errno));
+    throw WriteError("cannot write " + path.string() + ": " + std::strerror(errno));
   }
 }
 
@@ -126,7 +126,7 @@ void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
   if (cols.empty()) throw Error("cannot write " + path.string() + ": the log has no deterministic columns");
 
   FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error("cannot open " + path.string() + " for writing: " + std::strerror(errno));
+  if (!f) throw WriteError("cannot open " + path.string() + " for writing: " + std::strerror(errno));
 
   std::string buf;
   buf.reserve(1 << 20);
@@ -152,7 +152,7 @@ void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
   }
   WriteChunk(f.get(), buf, path);
   std::FILE* raw = f.release();
-  if (std::fclose(raw) != 0) throw Error("cannot write " + path.string() + ": " + std::strerror(errno));
+  if (std::fclose(raw) != 0) throw WriteError("cannot write " + path.string() + ": " + std::strerror(errno));
 }
 
 sim::Log ReadLogCsv(const std::filesystem::path& path) {

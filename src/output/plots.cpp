@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -88,10 +89,12 @@ void CheckPlotColumnName(const std::string& name) {
 
 void WriteTextFile(const fs::path& path, const std::string& text) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw Error("cannot open " + path.string() + " for writing: " + std::strerror(errno));
+  if (!f) throw WriteError("cannot open " + path.string() + " for writing: " + std::strerror(errno));
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const int err = errno;
-  if (std::fclose(f) != 0 || !ok) throw Error("cannot write " + path.string() + ": " + std::strerror(ok ? errno : err));
+  if (std::fclose(f) != 0 || !ok) {
+    throw WriteError("cannot write " + path.string() + ": " + std::strerror(ok ? errno : err));
+  }
 }
 
 // Whitespace-separated table with a header row of quoted column names (read by name in gnuplot).
@@ -308,22 +311,64 @@ CommandResult RunShell(const std::string& command) {
   return res;
 }
 
+/// Why an image gnuplot wrote is not complete ("" when it is): missing, empty, a PNG without its
+/// signature or final IEND chunk, an SVG without its closing tag (a truncated write).
+std::string ImageProblem(const fs::path& img) {
+  std::error_code ec;
+  const auto size = fs::file_size(img, ec);
+  if (ec) return "missing";
+  if (size == 0) return "empty";
+  std::FILE* f = std::fopen(img.c_str(), "rb");
+  if (!f) return "unreadable";
+  std::string head(16, '\0'), tail(64, '\0');
+  const std::size_t nh = std::fread(head.data(), 1, head.size(), f);
+  head.resize(nh);
+  const long back = static_cast<long>(std::min<std::uintmax_t>(size, tail.size()));
+  std::fseek(f, -back, SEEK_END);
+  const std::size_t nt = std::fread(tail.data(), 1, static_cast<std::size_t>(back), f);
+  tail.resize(nt);
+  std::fclose(f);
+  if (img.extension() == ".png") {
+    static const std::string kSignature("\x89PNG\r\n\x1a\n", 8);
+    static const std::string kIend("IEND\xae\x42\x60\x82", 8);
+    if (head.compare(0, kSignature.size(), kSignature) != 0) return "not a PNG file";
+    if (tail.size() < kIend.size() || tail.compare(tail.size() - kIend.size(), kIend.size(), kIend) != 0) {
+      return "PNG truncated: no final IEND chunk";
+    }
+  } else if (img.extension() == ".svg") {
+    const auto end = tail.find_last_not_of(" \t\r\n");
+    const std::string body = end == std::string::npos ? std::string() : tail.substr(0, end + 1);
+    if (body.size() < 6 || body.compare(body.size() - 6, 6, "</svg>") != 0) return "SVG truncated: no closing </svg>";
+  }
+  return "";
+}
+
 void RunGnuplot(const PlotOptions& o, const fs::path& dir, const std::string& script,
                 const std::vector<fs::path>& images) {
   const std::string cmd =
       "cd " + ShellQuote(dir.string()) + " && " + ShellQuote(o.gnuplot) + " -d " + ShellQuote(script) + " 2>&1";
   const CommandResult r = RunShell(cmd);
+  // A file system that is full (or nearly) explains a failed or incomplete figure: that is a
+  // failure to write the results, not a figure gnuplot cannot draw.
+  const auto disk_full = [&] {
+    std::error_code ec;
+    const fs::space_info sp = fs::space(dir, ec);
+    return !ec && sp.available < (std::uintmax_t{1} << 20);
+  };
   if (r.status != 0) {
-    throw Error("gnuplot failed on " + (dir / script).string() + " (" +
-                (r.status < 0 ? std::string("killed or not run") : "exit status " + std::to_string(r.status)) +
-                "): " + (r.output.empty() ? std::string("no output") : r.output));
+    const std::string what = "gnuplot failed on " + (dir / script).string() + " (" +
+                             (r.status < 0 ? std::string("killed or not run") : "exit status " + std::to_string(r.status)) +
+                             "): " + (r.output.empty() ? std::string("no output") : r.output);
+    if (disk_full()) throw WriteError(what + " (less than 1 MiB left on the file system of " + dir.string() + ")");
+    throw Error(what);
   }
   for (const auto& img : images) {
-    std::error_code ec;
-    const auto size = fs::file_size(img, ec);
-    if (ec || size == 0) {
-      throw Error("gnuplot did not write " + img.string() + " from " + (dir / script).string() +
-                  (r.output.empty() ? std::string() : ": " + r.output));
+    const std::string problem = ImageProblem(img);
+    if (!problem.empty()) {
+      // gnuplot reported success, so the file itself is broken: never a complete-looking result.
+      throw WriteError("gnuplot did not write " + img.string() + " completely (" + problem + ") from " +
+                       (dir / script).string() + (disk_full() ? "; the file system is full" : "") +
+                       (r.output.empty() ? std::string() : ": " + r.output));
     }
   }
 }

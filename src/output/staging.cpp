@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -104,9 +105,10 @@ void StagedDirectory::Commit() {
 
 void WriteTextFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
-  if (!out) throw Error("cannot write " + path.string());
+  if (!out) throw WriteError("cannot write " + path.string() + ": " + std::strerror(errno));
   out << text;
-  if (!out) throw Error("failed writing " + path.string());
+  out.close();  // flushes: a full disk shows here, not in a later reader
+  if (!out) throw WriteError("failed writing " + path.string() + ": " + std::strerror(errno) + " (disk full?)");
 }
 
 }  // namespace uvtrack::output

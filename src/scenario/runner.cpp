@@ -77,6 +77,8 @@ void MaybePlot(const std::vector<output::PlotSeries>& series, const fs::path& di
   po.title = title;
   try {
     output::WritePlots(series, dir, po);
+  } catch (const WriteError&) {
+    throw;  // the results could not be written: fatal (docs/outputs.md, "Output integrity")
   } catch (const Error& e) {
     // The log and metrics stay valid; a figure gnuplot cannot draw is reported, not fatal.
     if (opt.warnings) *opt.warnings << "warning: plots incomplete: " << e.what() << "\n";

@@ -133,6 +133,8 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   internal::StudyContent content;
   try {
     content = entry->run(ctx);
+  } catch (const WriteError&) {
+    throw;  // a full disk is not a failure of the study: the CLI reports it and removes the folder
   } catch (const Error& e) {
     // The shipped cases are validated inputs: an error while running or analysing them (e.g. a run
     // that ended before a window the analysis needs) is a failure of the study, not bad user input.

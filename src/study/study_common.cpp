@@ -89,6 +89,8 @@ std::vector<std::string> SeriesFigures(const StudyContext& ctx, const std::strin
   if (!figures.empty()) {
     try {
       keep(output::WritePlots(series, dir, po));
+    } catch (const WriteError&) {
+      throw;  // the results could not be written: fatal
     } catch (const Error& e) {
       warn("standard figures", e);
     }
@@ -96,6 +98,8 @@ std::vector<std::string> SeriesFigures(const StudyContext& ctx, const std::strin
   for (const auto& t : telemetry) {
     try {
       keep(output::WriteTelemetryPlot(series, dir, t, po));
+    } catch (const WriteError&) {
+      throw;
     } catch (const Error& e) {
       warn(t.name, e);
     }

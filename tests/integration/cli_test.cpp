@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -1073,6 +1074,31 @@ TEST_F(CliTest, InterruptedRunLeavesNoPartialFolder) {
     EXPECT_FALSE(fs::exists(out));
     for (const auto& name : ListDir(Out())) EXPECT_EQ(name.find(".partial-"), std::string::npos) << name;
   }
+}
+
+// Issue 14 item 10: a figure left truncated (as on a full disk, where gnuplot may still exit 0) is
+// a failure to write the results, never "exit 0 with a missing or truncated file": the command
+// exits non-zero, names the file, and removes its staging folder. A fake gnuplot on PATH writes
+// every image it is asked for cut off after 5 bytes.
+TEST_F(CliTest, ATruncatedFigureFailsTheCommandAndLeavesNothing) {
+  testing::TempDir bin("uvtrack_fake_gnuplot");
+  const fs::path fake = bin / "gnuplot";
+  WriteFile(fake,
+            "#!/bin/sh\n"
+            "[ \"$2\" = \"-e\" ] && exit 0\n"
+            "for f in $(sed -n \"s/^ *set output '\\(.*\\)'$/\\1/p\" \"$2\"); do printf '<svg>' > \"$f\"; done\n"
+            "exit 0\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  CliOptions o;
+  o.env["PATH"] = bin.path().string() + ":" + std::string(std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin");
+  const fs::path f = Write(kBase);
+  const fs::path out = Out() / "truncated";
+  const CliResult r = RunCli({"compare", f.string(), "--out", out.string(), "-q"}, o);
+  EXPECT_NE(r.exit_code, 0) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "did not write")) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "completely")) << r.Describe();
+  EXPECT_FALSE(fs::exists(out)) << r.Describe();
+  for (const auto& name : ListDir(Out())) EXPECT_EQ(name.find(".partial-"), std::string::npos) << name;
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/plots.hpp"
+#include "uvtrack/output/staging.hpp"
 #include "uvtrack/sim/log.hpp"
 
 namespace uvtrack::output {
@@ -82,6 +83,22 @@ std::size_t Count(const std::string& s, const std::string& part) {
 }
 
 // ============================================================ CSV
+
+TEST(OutputIntegrity, AFullDiskIsAWriteErrorForEveryWriter) {
+  // /dev/full: every write fails with ENOSPC, as on a full disk. Each writer throws WriteError
+  // (never downgraded to a warning by the runners), naming the file and the reason.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  sim::Log log;
+  const int c = log.AddColumn("t");
+  for (int i = 0; i < 100000; ++i) log.Set(log.AppendRow(), c, 0.001 * i);
+  try {
+    output::WriteLogCsv(log, "/dev/full");
+    ADD_FAILURE() << "no error";
+  } catch (const WriteError& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(output::WriteTextFile("/dev/full", std::string(1 << 16, 'x')), WriteError);
+}
 
 TEST(OutputCsv, WritesTheDocumentedNumberFormat) {
   TempDir dir;

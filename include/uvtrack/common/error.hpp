@@ -43,6 +43,14 @@ class Error : public std::runtime_error {
   bool located_ = false;
 };
 
+/// A result file could not be written completely (disk full, no permission, an image left
+/// truncated). Never downgraded to a warning: the command fails and its staging folder is removed
+/// (docs/outputs.md, "Output integrity").
+class WriteError : public Error {
+ public:
+  using Error::Error;
+};
+
 namespace internal {
 [[noreturn]] void CheckFailed(const char* condition, const char* file, int line, const std::string& msg);
 }  // namespace internal
