@@ -16,6 +16,7 @@
 #include <set>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/common/format.hpp"
 #include "uvtrack/common/types.hpp"
 
 namespace uvtrack::output {
@@ -265,6 +266,7 @@ struct Panel {
   std::string y_label;
   std::vector<Curve> curves;
   bool enhanced_label = true;  // false for user text (column names)
+  std::string setup;           // gnuplot lines before this panel's plot (range, limit and window lines)
 };
 
 std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels) {
@@ -285,7 +287,9 @@ std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels
     const bool titled = std::any_of(panels[i].curves.begin(), panels[i].curves.end(),
                                     [](const Curve& c) { return c.spec.find(" title '") != std::string::npos; });
     s += titled ? "  set key\n" : "  unset key\n";
+    s += panels[i].setup;
     s += PlotCommand("plot", panels[i].curves);
+    if (!panels[i].setup.empty()) s += "  unset arrow\n  set autoscale y\n";
   }
   s += "  unset multiplot\n";
   return s;
@@ -457,20 +461,53 @@ struct SeriesSpec {
   bool degrees = false;
   std::string ref_column;  // drawn as the reference when not empty
   std::string cmd_column;  // drawn dashed in the run's colour when not empty
+  std::string setup;       // extra gnuplot lines for this panel (y range, limit lines)
 };
 
+// Overlaid runs: the first is drawn widest so that a later run on top of it (e.g. a sign() run
+// over a tanh run) never hides it completely.
+std::string Width(std::size_t k, std::size_t n) {
+  const double w = n > 1 ? 1.2 + 1.8 * static_cast<double>(n - 1 - k) / static_cast<double>(n - 1) : 1.5;
+  return " lw " + FormatNumber(w, 3);
+}
+
+// A horizontal line across the panel at y = v (first axis units).
+std::string HorizontalLine(double v, const char* style) {
+  return "  set arrow from graph 0, first " + FormatNumber(v, 10) + " to graph 1, first " + FormatNumber(v, 10) +
+         " nohead front " + style + "\n";
+}
+
+// Vertical lines at the metric window's ends, when they fall inside the plotted time span.
+std::string WindowLines(const PlotOptions& o, const std::vector<Run>& runs) {
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  for (const auto& r : runs) {
+    const auto& t = r.log->column("t");
+    if (t.empty()) continue;
+    t0 = std::min(t0, t.front());
+    t1 = std::max(t1, t.back());
+  }
+  std::string s;
+  for (double w : {o.window_from, o.window_to}) {
+    if (std::isfinite(w) && w > t0 && w < t1) {
+      s += "  set arrow from first " + FormatNumber(w, 10) + ", graph 0 to first " + FormatNumber(w, 10) +
+           ", graph 1 nohead back lc rgb '#888888' lw 1 dt (2,3)\n";
+    }
+  }
+  return s;
+}
+
 std::string SeriesBody(std::string_view data, const std::string& title, const std::vector<SeriesSpec>& specs,
-                       const std::vector<Run>& runs, const std::vector<bool>& refs) {
+                       const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window = {}) {
   std::vector<Panel> panels;
   for (const auto& sp : specs) {
     const bool first = panels.empty();
-    Panel p{sp.y_label, {}};
+    Panel p{sp.y_label, {}, true, sp.setup + window};
     auto using_col = [&](const std::string& c) {
       return sp.degrees ? "using 't':(column('" + c + "')*deg)" : "using 't':'" + c + "'";
     };
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const std::string file = DataFile(runs[k], data);
-      const std::string lt = std::to_string(Style(k));
+      const std::string lt = std::to_string(Style(k)) + Width(k, runs.size());
       if (sp.cmd_column.empty()) {
         p.curves.push_back({using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(first, runs[k].label), file});
       } else {
@@ -495,6 +532,32 @@ std::string SeriesBody(std::string_view data, const std::string& title, const st
 }
 
 bool IsPath(Figure f) { return f == Figure::kPath3d || f == Figure::kPathXy || f == Figure::kPathXz; }
+
+// The control-input panel of DOF i: its y range spans the applied force of every run and the
+// finite actuation limits (drawn as red dotted lines), so a commanded spike far beyond what the
+// actuators deliver does not flatten the applied force (it is cut off at the range).
+std::string InputPanelSetup(const PlotOptions& o, const std::vector<Run>& runs, int i) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& r : runs) {
+    for (double v : r.log->column("tau." + std::string(kTauNames[static_cast<std::size_t>(i)]))) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  const double tmin = o.tau_min[static_cast<std::size_t>(i)], tmax = o.tau_max[static_cast<std::size_t>(i)];
+  std::string s;
+  for (double lim : {tmin, tmax}) {
+    if (!std::isfinite(lim)) continue;
+    lo = std::min(lo, lim);
+    hi = std::max(hi, lim);
+    s += HorizontalLine(lim, "lc rgb '#d62728' lw 1.2 dt (1,2)");
+  }
+  if (!(lo <= hi)) return s;  // nothing finite was applied
+  const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1.0, 0.1 * std::abs(hi));
+  s += "  set yrange [" + FormatNumber(lo - pad, 10) + ":" + FormatNumber(hi + pad, 10) + "]\n";
+  return s;
+}
 
 std::vector<std::string> SeriesColumns(Figure f) {
   switch (f) {
@@ -675,6 +738,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
   }
 
   std::vector<fs::path> images;
+  const std::string window = WindowLines(options, runs);
   for (Figure f : figs) {
     const std::string base(ToString(f));
     switch (f) {
@@ -686,20 +750,20 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
         break;
       }
       case Figure::kPositionErrors: {
-        const std::vector<SeriesSpec> specs = {{"err.x", "e_x = x_{ref} - x (m)", false, "", ""},
-                                               {"err.y", "e_y = y_{ref} - y (m)", false, "", ""},
-                                               {"err.z", "e_z = z_{ref} - z (m)", false, "", ""},
-                                               {"err.pos", "|e_p| (m)", false, "", ""}};
+        const std::vector<SeriesSpec> specs = {{"err.x", "e_x = x_{ref} - x (m)", false, "", "", ""},
+                                               {"err.y", "e_y = y_{ref} - y (m)", false, "", "", ""},
+                                               {"err.z", "e_z = z_{ref} - z (m)", false, "", "", ""},
+                                               {"err.pos", "|e_p| (m)", false, "", "", ""}};
         Render(options, dir, base, "position tracking errors (reference - actual, NED)",
-               SeriesBody(base, FigureTitle(options, "position errors"), specs, runs, {}), &images);
+               SeriesBody(base, FigureTitle(options, "position errors"), specs, runs, {}, window), &images);
         break;
       }
       case Figure::kAttitudeErrors: {
-        const std::vector<SeriesSpec> specs = {{"err.phi", "e_φ (°)", true, "", ""},
-                                               {"err.theta", "e_θ (°)", true, "", ""},
-                                               {"err.psi", "e_ψ (°)", true, "", ""}};
+        const std::vector<SeriesSpec> specs = {{"err.phi", "e_φ (°)", true, "", "", ""},
+                                               {"err.theta", "e_θ (°)", true, "", "", ""},
+                                               {"err.psi", "e_ψ (°)", true, "", "", ""}};
         Render(options, dir, base, "attitude errors (reference - actual Euler zyx angles, wrapped)",
-               SeriesBody(base, FigureTitle(options, "attitude errors"), specs, runs, {}), &images);
+               SeriesBody(base, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &images);
         break;
       }
       case Figure::kControlInputs: {
@@ -709,18 +773,21 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
           const std::string cmd = "tau_cmd." + std::string(kTauNames[i]);
           if (!AnyNonZero(runs, tau) && !AnyNonZero(runs, cmd)) continue;
           const std::string unit = i < 3 ? " (N)" : " (N m)";
-          specs.push_back({tau, "τ_" + std::string(kTauNames[i]) + unit, false, "", cmd});
+          specs.push_back({tau, "τ_" + std::string(kTauNames[i]) + unit, false, "", cmd,
+                           InputPanelSetup(options, runs, i)});
         }
         if (specs.empty()) {  // nothing was ever commanded: show the commanded zeros of all DOFs
           for (int i = 0; i < 6; ++i) {
             specs.push_back({"tau." + std::string(kTauNames[i]),
                              "τ_" + std::string(kTauNames[i]) + (i < 3 ? " (N)" : " (N m)"), false, "",
-                             "tau_cmd." + std::string(kTauNames[i])});
+                             "tau_cmd." + std::string(kTauNames[i]), ""});
           }
         }
-        Render(options, dir, base, "generalized forces: applied (solid) and commanded (dashed)",
+        Render(options, dir, base,
+               "generalized forces: applied (solid) and commanded (dashed); y range from the applied force and the "
+               "actuation limits (red dotted), commanded values beyond it are cut off",
                SeriesBody(base, FigureTitle(options, "control inputs (solid: applied, dashed: commanded)"), specs,
-                          runs, {}),
+                          runs, {}, window),
                &images);
         break;
       }
@@ -730,10 +797,10 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
         // Row-major 3 x 2 grid: linear velocities left, angular rates right.
         for (int i : {0, 3, 1, 4, 2, 5}) {
           const std::string c(kNuNames[i]);
-          specs.push_back({c, c + (i < 3 ? " (m/s)" : " (°/s)"), i >= 3, "ref." + c, ""});
+          specs.push_back({c, c + (i < 3 ? " (m/s)" : " (°/s)"), i >= 3, "ref." + c, "", ""});
         }
         Render(options, dir, base, "body velocities and their references",
-               SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs), &images);
+               SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs, window), &images);
         break;
       }
     }

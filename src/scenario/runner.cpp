@@ -66,8 +66,8 @@ output::Json RunSummaryJson(const RunSummary& r) {
 
 namespace {
 
-void MaybePlot(const std::vector<output::PlotSeries>& series, const fs::path& dir, const std::string& title,
-               const RunOutputOptions& opt) {
+void MaybePlot(const Scenario& s, const std::vector<output::PlotSeries>& series, const fs::path& dir,
+               const std::string& title, const RunOutputOptions& opt) {
   if (!opt.plots) return;
   if (!output::GnuplotAvailable()) {
     if (opt.warnings) *opt.warnings << "warning: gnuplot not found on PATH; plots skipped (run `make deps`)\n";
@@ -75,6 +75,15 @@ void MaybePlot(const std::vector<output::PlotSeries>& series, const fs::path& di
   }
   output::PlotOptions po;
   po.title = title;
+  // The control-input panels show the actuation's limits; the time series mark the metric window.
+  const Vector6 lo = s.plant().actuation().tau_min(), hi = s.plant().actuation().tau_max();
+  for (int i = 0; i < 6; ++i) {
+    po.tau_min[static_cast<std::size_t>(i)] = lo[i];
+    po.tau_max[static_cast<std::size_t>(i)] = hi[i];
+  }
+  const MetricWindow w = s.metric_window();
+  if (w.t_from) po.window_from = *w.t_from;
+  if (w.t_to) po.window_to = *w.t_to;
   try {
     output::WritePlots(series, dir, po);
   } catch (const WriteError&) {
@@ -145,7 +154,7 @@ RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir
   output::WriteLogCsv(result.log, stage.dir() / "log.csv");
   WriteText(stage.dir() / "metrics.json", RunSummaryJson(sum).Dump(2) + "\n");
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
-  MaybePlot({{sum.controller, &result.log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
+  MaybePlot(s, {{sum.controller, &result.log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
   stage.Commit();
   return sum;
 }
@@ -171,7 +180,7 @@ std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_d
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
   std::vector<output::PlotSeries> series;
   for (std::size_t i = 0; i < sums.size(); ++i) series.push_back({sums[i].controller, &results[i].log});
-  MaybePlot(series, stage.dir() / "plots", s.name(), opt);
+  MaybePlot(s, series, stage.dir() / "plots", s.name(), opt);
   stage.Commit();
   return sums;
 }

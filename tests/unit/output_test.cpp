@@ -522,6 +522,38 @@ TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
   EXPECT_TRUE(Contains(path, "title 'controller_b' noenhanced"));
 }
 
+TEST(OutputPlots, ControlInputsScaleToTheAppliedForceAndShowLimitsAndTheMetricWindow) {
+  // Issue 14 item 14: commanded spikes (here up to 45 N, chattering) must not flatten the applied
+  // force (clipped at +-30 N): each panel's y range spans the applied force and the actuation
+  // limits, which are drawn; the metric window's ends are drawn on every time series; overlaid
+  // runs get decreasing line widths, so the first stays visible under the second.
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+  TempDir dir;
+  const sim::Log a = SyntheticRun(3001, 1.0, 0.0);
+  const sim::Log b = SyntheticRun(3001, 1.0, 0.0);
+  PlotOptions opt;
+  opt.figures = {Figure::kControlInputs, Figure::kPositionErrors};
+  opt.tau_min.fill(-30.0);
+  opt.tau_max.fill(30.0);
+  opt.tau_min[5] = -std::numeric_limits<double>::infinity();  // yaw unlimited below: no line
+  opt.window_from = 10.0;
+  opt.window_to = 1e6;  // beyond the run: not drawn
+  WritePlots({{"tanh", &a}, {"sign", &b}}, dir.path(), opt);
+  const std::string control = ReadFile(dir.path() / "control_inputs.gp");
+  // X: applied in [-30, 30] (commanded beyond), limits +-30: range [-30 - 4.8, 30 + 4.8].
+  EXPECT_TRUE(Contains(control, "set yrange [-34.8:34.8]")) << control;
+  EXPECT_TRUE(Contains(control, "first 30 to graph 1, first 30 nohead")) << control;
+  EXPECT_TRUE(Contains(control, "first -30 to graph 1, first -30 nohead")) << control;
+  EXPECT_EQ(Count(control, "first -30 to graph 1"), 3u) << "X, Y, Z have a lower limit, N has none";
+  EXPECT_EQ(Count(control, "set arrow from first 10, graph 0 to first 10, graph 1"), 4u) << "window start, 4 panels";
+  EXPECT_FALSE(Contains(control, "first 1000000, graph 0")) << control;
+  EXPECT_TRUE(Contains(control, "lw 3")) << "the first run widest";
+  EXPECT_TRUE(Contains(control, "lw 1.2")) << "the last run thinnest";
+  const std::string errors = ReadFile(dir.path() / "position_errors.gp");
+  EXPECT_EQ(Count(errors, "set arrow from first 10, graph 0"), 4u);
+  EXPECT_FALSE(Contains(errors, "set yrange")) << "only the control inputs are rescaled";
+}
+
 TEST(OutputPlots, DifferentReferencesAreEachDrawn) {
   if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
   TempDir dir;

@@ -23,8 +23,10 @@
 // depth z increases downwards; the XZ projection has North horizontally and depth downwards.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,6 +67,19 @@ struct PlotOptions {
   bool svg = true;
   std::size_t max_points = 5000;           ///< rows per run in the plot data, >= 4
   std::string gnuplot = "gnuplot";         ///< gnuplot executable (name on PATH or a path)
+  /// Actuation limits on the generalized force (N, N m): finite entries are drawn on the
+  /// control-input panels, which are scaled to the applied force and these limits.
+  std::array<double, 6> tau_min = Unlimited(-1.0), tau_max = Unlimited(1.0);
+  /// The metric window (s): finite ends inside the run are drawn as vertical lines on the
+  /// time-series figures.
+  double window_from = -std::numeric_limits<double>::infinity();
+  double window_to = std::numeric_limits<double>::infinity();
+
+  static std::array<double, 6> Unlimited(double sign) {
+    std::array<double, 6> a;
+    a.fill(sign * std::numeric_limits<double>::infinity());
+    return a;
+  }
 };
 
 /// True when `gnuplot` runs and has the pngcairo and svg terminals.
