@@ -14,6 +14,7 @@
 #include "study/study_internal.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/control/mpc/mpc_problem.hpp"
+#include "uvtrack/estimation/prescribed_time_disturbance_observer.hpp"
 #include "uvtrack/math/rotations.hpp"
 #include "uvtrack/metrics/log_analysis.hpp"
 #include "uvtrack/metrics/metrics.hpp"
@@ -153,10 +154,9 @@ struct ObserverNumbers {
 };
 
 ObserverNumbers AnalyseObserver(const scenario::Scenario& s, const sim::Log& log) {
-  // Table 1-2 values of the observer (the scenario uses the ptdo defaults).
-  constexpr double kK0 = 25.0, kC0 = 1.0, kVarpi = 0.02, kT = 0.1;
-  const double L = kK0 + kC0 * kVarpi;
-  const double phi = std::exp(-L * kControlPeriod);
+  // The observer's parameters: the scenario's `{type: ptdo}` takes the defaults (Tables 1-3).
+  const estimation::PrescribedTimeDisturbanceObserverParams ptdo;
+  const double kT = ptdo.prescribed_time;
   const model::VehicleModel model(s.nominal_params());
   const auto& t = log.column("t");
   const std::vector<std::size_t> rows = ControlRows(log);
@@ -189,6 +189,7 @@ ObserverNumbers AnalyseObserver(const scenario::Scenario& s, const sim::Log& log
     }
     o.delta[static_cast<std::size_t>(a)] = delta;
     o.trapezoid[static_cast<std::size_t>(a)] = r;
+    const double phi = std::exp(-(ptdo.k0[j] + ptdo.c0[j] * ptdo.varpi) * kControlPeriod);  // Phi_inf, magnitude reading
     o.bound[static_cast<std::size_t>(a)] = delta * kControlPeriod * (1.0 + phi) / (2.0 * (1.0 - phi)) + r;
   }
   double ratio = 0.0, ratio5 = 0.0;
