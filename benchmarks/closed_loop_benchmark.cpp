@@ -9,6 +9,9 @@
 //                                        steps); log a row every n plant steps (1 = every step);
 //                                        reuse:1 runs with Simulator::RunInto into the same result,
 //                                        so the log's memory is reused (Monte Carlo sweeps)
+//   BM_DefaultScenarioStreaming          the pid run of BM_DefaultScenarioRun with the log streamed
+//                                        (Simulator::RunStreaming) to a sink that drops the rows
+//   BM_DefaultScenarioRunAndWrite/mode   the pid run with log.csv and metrics written (below)
 //
 // Counters: `ns_per_step` = CPU time of the run / plant steps (each step = reference + controller
 // when due + 4 RK4 derivative evaluations + log row when due), `steps` = plant steps per run.
@@ -23,6 +26,8 @@
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/reference/reference.hpp"
 #include "uvtrack/reference/trajectories.hpp"
+#include "uvtrack/output/csv.hpp"
+#include "uvtrack/scenario/runner.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 
 #ifndef UVTRACK_SOURCE_DIR
@@ -64,6 +69,63 @@ void BM_DefaultScenarioRun(benchmark::State& state) {
 }
 // Controller 0 = pid, 1 = computed_torque (order of scenarios/default.yaml).
 BENCHMARK(BM_DefaultScenarioRun)->ArgName("controller")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+/// Counts the streamed rows and drops them (the simulator's own cost of streaming).
+class CountingSink final : public sim::LogSink {
+ public:
+  bool Consume(const sim::Log& rows) override {
+    rows_ += rows.rows();
+    return true;
+  }
+  std::size_t rows_ = 0;
+};
+
+void BM_DefaultScenarioStreaming(benchmark::State& state) {
+  const scenario::RunSetup setup = DefaultScenario().Build(0);
+  std::size_t steps = 0;
+  sim::RunResult r;
+  for (auto _ : state) {
+    CountingSink sink;
+    setup.simulator->RunStreaming(setup.initial_state, setup.seed, &sink, &r);
+    steps = r.steps;
+    benchmark::DoNotOptimize(sink.rows_);
+  }
+  ReportPerStep(state, steps);
+}
+BENCHMARK(BM_DefaultScenarioStreaming)->Unit(benchmark::kMillisecond);
+
+// `uvtrack run scenarios/default.yaml --no-plots` as the library does it, pid controller:
+//   mode:0  the former pipeline: Run (whole log in memory), metrics, then WriteLogCsv;
+//   mode:1  RunAndWrite: the log streamed to log.csv with the metrics folded in (plus
+//           metrics.json, resolved_scenario.yaml and the staging folder's rename).
+void BM_DefaultScenarioRunAndWrite(benchmark::State& state) {
+  const scenario::Scenario& s = DefaultScenario();
+  const bool streamed = state.range(0) != 0;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("uvtrack_bench_write_" + std::to_string(state.range(0)));
+  std::filesystem::remove_all(dir);
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    if (streamed) {
+      const scenario::RunSummary sum = scenario::RunAndWrite(s, 0, dir, scenario::RunOutputOptions{false, nullptr, nullptr});
+      steps = sum.steps;
+      benchmark::DoNotOptimize(sum.metrics.size());
+    } else {
+      const scenario::RunSetup setup = s.Build(0);
+      const sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
+      const metrics::MetricSet m = scenario::ScenarioMetrics(s, r.log);
+      std::filesystem::create_directories(dir);
+      output::WriteLogCsv(r.log, dir / "log.csv");
+      steps = r.steps;
+      benchmark::DoNotOptimize(m.size());
+    }
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+  }
+  ReportPerStep(state, steps);
+}
+BENCHMARK(BM_DefaultScenarioRunAndWrite)->ArgName("mode")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_Pid6DofRun(benchmark::State& state) {
   const long log_every = state.range(0);

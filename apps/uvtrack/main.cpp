@@ -128,6 +128,16 @@ void PrintEffects(const scenario::Scenario& s) {
   for (const auto& e : s.EffectSummary()) std::cerr << "  " << e << "\n";
 }
 
+/// Wall time and peak memory of the runs (stderr: they differ between machines and runs).
+void PrintResources(const std::vector<scenario::RunSummary>& runs) {
+  double wall = 0.0;
+  for (const auto& r : runs) wall += r.wall_seconds;
+  // The process's peak so far: the runs and everything written after them (plots included).
+  std::cerr << "simulated in " << std::fixed << std::setprecision(1) << wall << " s, peak memory "
+            << std::setprecision(1) << scenario::PeakRssMib() << " MiB\n";
+  std::cerr.unsetf(std::ios::floatfield);
+}
+
 int Report(const std::vector<scenario::RunSummary>& runs) {
   int code = 0;
   for (const auto& r : runs) {
@@ -399,11 +409,13 @@ int main(int argc, char** argv) {
       const auto sum = scenario::RunAndWrite(s, idx, out_dir, opt);
       std::cout << scenario::MetricsTable({sum}, false);
       std::cout << "results written to " << out_dir << "\n";
+      if (!quiet) PrintResources({sum});
       return Report({sum});
     }
     const auto sums = scenario::CompareAndWrite(s, out_dir, opt);
     std::cout << scenario::MetricsTable(sums, false);
     std::cout << "results written to " << out_dir << "\n";
+    if (!quiet) PrintResources(sums);
     return Report(sums);
   } catch (const uvtrack::Interrupted&) {
     return InterruptedExit();

@@ -17,13 +17,6 @@ namespace uvtrack::output {
 
 namespace {
 
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f) std::fclose(f);
-  }
-};
-using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
-
 std::string Where(const std::filesystem::path& path, std::size_t line) {
   return path.string() + ":" + std::to_string(line) + ": ";
 }
@@ -112,47 +105,66 @@ void AppendCsvNumber(std::string* out, double v) {
   out->append(buf, r.ptr);
 }
 
-void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
-  std::vector<int> cols;
+LogCsvWriter::LogCsvWriter(const sim::Log& log, std::filesystem::path path) : path_(std::move(path)) {
   for (int c = 0; c < log.num_columns(); ++c) {
     if (!log.deterministic(c)) continue;
     const std::string& name = log.names()[c];
-    if (name.empty()) throw Error("cannot write " + path.string() + ": log column " + std::to_string(c) + " has no name");
+    if (name.empty()) throw Error("cannot write " + path_.string() + ": log column " + std::to_string(c) + " has no name");
     if (name.find_first_of("\r\n") != std::string::npos) {
-      throw Error("cannot write " + path.string() + ": log column name '" + name + "' contains a line break");
+      throw Error("cannot write " + path_.string() + ": log column name '" + name + "' contains a line break");
     }
-    cols.push_back(c);
+    cols_.push_back(c);
   }
-  if (cols.empty()) throw Error("cannot write " + path.string() + ": the log has no deterministic columns");
+  if (cols_.empty()) throw Error("cannot write " + path_.string() + ": the log has no deterministic columns");
 
-  FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw WriteError("cannot open " + path.string() + " for writing: " + std::strerror(errno));
-
-  std::string buf;
-  buf.reserve(1 << 20);
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    if (k) buf.push_back(',');
-    AppendHeaderField(&buf, log.names()[cols[k]]);
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (!file_) throw WriteError("cannot open " + path_.string() + " for writing: " + std::strerror(errno));
+  buf_.reserve(1 << 20);
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    if (k) buf_.push_back(',');
+    AppendHeaderField(&buf_, log.names()[cols_[k]]);
   }
-  buf.push_back('\n');
+  buf_.push_back('\n');
+}
+
+LogCsvWriter::~LogCsvWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void LogCsvWriter::Flush() {
+  WriteChunk(file_, buf_, path_);
+  bytes_ += buf_.size();
+  buf_.clear();
+}
+
+void LogCsvWriter::Append(const sim::Log& log) {
+  UVTRACK_CHECK(file_ != nullptr, "LogCsvWriter::Append after Close");
   std::vector<const std::vector<double>*> data;
-  data.reserve(cols.size());
-  for (int c : cols) data.push_back(&log.column(c));
+  data.reserve(cols_.size());
+  for (int c : cols_) data.push_back(&log.column(c));
   const std::size_t rows = log.rows();
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t k = 0; k < data.size(); ++k) {
-      if (k) buf.push_back(',');
-      AppendCsvNumber(&buf, (*data[k])[r]);
+      if (k) buf_.push_back(',');
+      AppendCsvNumber(&buf_, (*data[k])[r]);
     }
-    buf.push_back('\n');
-    if (buf.size() > (1u << 20) - 4096) {
-      WriteChunk(f.get(), buf, path);
-      buf.clear();
-    }
+    buf_.push_back('\n');
+    if (buf_.size() > (1u << 20) - 4096) Flush();
   }
-  WriteChunk(f.get(), buf, path);
-  std::FILE* raw = f.release();
-  if (std::fclose(raw) != 0) throw WriteError("cannot write " + path.string() + ": " + std::strerror(errno));
+}
+
+void LogCsvWriter::Close() {
+  UVTRACK_CHECK(file_ != nullptr, "LogCsvWriter::Close twice");
+  Flush();
+  std::FILE* raw = file_;
+  file_ = nullptr;
+  if (std::fclose(raw) != 0) throw WriteError("cannot write " + path_.string() + ": " + std::strerror(errno));
+}
+
+void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
+  LogCsvWriter w(log, path);
+  w.Append(log);
+  w.Close();
 }
 
 sim::Log ReadLogCsv(const std::filesystem::path& path) {

@@ -1,15 +1,20 @@
 #include "uvtrack/scenario/runner.hpp"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
+#include <memory>
 #include <sstream>
 
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/json.hpp"
+#include "uvtrack/output/plot_thinning.hpp"
 #include "uvtrack/output/plots.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
@@ -61,6 +66,11 @@ output::Json RunSummaryJson(const RunSummary& r) {
   j.Set("t_end", r.t_end);
   j.Set("steps", static_cast<unsigned long long>(r.steps));
   j.Set("metrics", m);
+  // Machine- and load-dependent, like the compute_ns metrics.
+  output::Json res = output::Json::Object();
+  res.Set("wall_s", r.wall_seconds);
+  res.Set("peak_rss_mib", r.peak_rss_mib);
+  j.Set("resources", res);
   return j;
 }
 
@@ -106,13 +116,19 @@ sim::RunResult Simulate(const Scenario& s, std::size_t i, std::ostream* progress
   return SimulateSetup(s.Build(i), progress);
 }
 
-metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log) {
+namespace {
+metrics::MetricOptions ScenarioMetricOptions(const Scenario& s) {
   metrics::MetricOptions mo;
   const MetricWindow w = s.metric_window();
   if (w.t_from) mo.window.t_from = *w.t_from;
   if (w.t_to) mo.window.t_to = *w.t_to;
   mo.settling_band = w.settling_band;
-  return metrics::ComputeStandardMetrics(log, mo);
+  return mo;
+}
+}  // namespace
+
+metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log) {
+  return metrics::ComputeStandardMetrics(log, ScenarioMetricOptions(s));
 }
 
 RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall) {
@@ -135,39 +151,153 @@ RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunRes
   return sum;
 }
 
+double PeakRssMib() {
+  struct rusage u {};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
 namespace {
 
-RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt, sim::RunResult* result) {
+/// Where a streamed run's rows go (docs/outputs.md, "Long runs"): log.csv, the streaming
+/// metrics, the thinned plot log. The rows are never all in memory.
+class RunOutputSink final : public sim::LogSink {
+ public:
+  RunOutputSink(const Scenario& s, fs::path csv, fs::path out_dir, std::size_t max_rows, double log_period,
+                std::size_t plot_points)
+      : options_(ScenarioMetricOptions(s)),
+        csv_path_(std::move(csv)),
+        out_dir_(std::move(out_dir)),
+        max_rows_(max_rows),
+        log_period_(log_period),
+        thinner_(max_rows, plot_points) {}
+
+  bool Consume(const sim::Log& rows) override {
+    try {
+      if (!csv_) {
+        csv_ = std::make_unique<output::LogCsvWriter>(rows, csv_path_);
+        try {
+          metrics_ = std::make_unique<metrics::StandardMetricsAccumulator>(rows.names(), options_, kExactPercentile);
+        } catch (const Error&) {
+          metrics_error_ = std::current_exception();
+        }
+      }
+      csv_->Append(rows);
+      if (first_chunk_) {
+        first_chunk_ = false;
+        CheckDiskSpace(rows.rows());
+      }
+      thinner_.Add(rows);
+      if (metrics_ && !metrics_error_) {
+        try {
+          metrics_->Add(rows);
+        } catch (const Error&) {
+          metrics_error_ = std::current_exception();
+        }
+      }
+      return true;
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+
+  /// After the run: rethrows a write error, completes log.csv (a run that logged no row still
+  /// gets the header) and returns the metrics (absent when a run that did not reach its end
+  /// stopped before the metric window).
+  metrics::MetricSet Finish(const sim::RunResult& r) {
+    if (error_) std::rethrow_exception(error_);
+    if (!csv_) csv_ = std::make_unique<output::LogCsvWriter>(r.log, csv_path_);
+    csv_->Close();
+    if (!metrics_ || metrics_->rows_seen() < 2) return {};
+    try {
+      if (metrics_error_) std::rethrow_exception(metrics_error_);
+      return metrics_->Finish();
+    } catch (const Error&) {
+      if (r.status == sim::RunStatus::kReachedEnd) throw;
+      return {};
+    }
+  }
+  sim::Log TakePlotLog() { return thinner_.Finish(); }
+
+ private:
+  // Exact compute_ns percentile up to 2^20 samples (8 MiB), a histogram beyond.
+  static constexpr std::size_t kExactPercentile = std::size_t{1} << 20;
+
+  /// The first chunk's bytes per row times the rows still to come, against the free space.
+  void CheckDiskSpace(std::size_t rows) {
+    if (rows == 0 || max_rows_ <= rows) return;
+    std::error_code ec;
+    const fs::space_info sp = fs::space(csv_path_.parent_path(), ec);
+    if (ec) return;
+    const double per_row = static_cast<double>(csv_->bytes_buffered()) / static_cast<double>(rows);
+    const double need = per_row * static_cast<double>(max_rows_ - rows);
+    if (need <= static_cast<double>(sp.available)) return;
+    throw Error("log.csv would need about " + FormatNumber(need / 1e9, 3) + " GB more (" +
+                std::to_string(max_rows_) + " rows of about " + std::to_string(std::lround(per_row)) + " bytes) but " +
+                FormatNumber(static_cast<double>(sp.available) / 1e9, 3) + " GB are free where --out " +
+                out_dir_.string() + " is: raise simulation.log_period (now " +
+                (log_period_ > 0.0 ? FormatNumber(log_period_, 6) + " s" : std::string("every control step")) +
+                ") or shorten simulation.duration, or write the results to a larger disk");
+  }
+
+  metrics::MetricOptions options_;
+  fs::path csv_path_;
+  fs::path out_dir_;
+  std::size_t max_rows_;
+  double log_period_;
+  output::StreamingPlotThinner thinner_;
+  std::unique_ptr<output::LogCsvWriter> csv_;
+  std::unique_ptr<metrics::StandardMetricsAccumulator> metrics_;
+  std::exception_ptr error_, metrics_error_;
+  bool first_chunk_ = true;
+};
+
+/// Runs controller i streaming its log into `dir`/log.csv; *plot_log receives the thinned log.
+RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt, const fs::path& dir,
+                  const fs::path& out_dir, sim::Log* plot_log) {
   const RunSetup setup = s.Build(i);
+  const sim::Simulator& sim = *setup.simulator;
+  RunOutputSink sink(s, dir / "log.csv", out_dir, sim.max_log_rows(), sim.config().log_period, output::PlotOptions{}.max_points);
+  sim::RunResult result;
   const auto t0 = Clock::now();
-  *result = SimulateSetup(setup, opt.progress);
+  sim.RunStreaming(setup.initial_state, setup.seed, &sink, &result, MakeProgress(opt.progress, setup.controller_name));
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  return Summarize(s, setup, *result, wall);
+  RunSummary sum;
+  sum.controller = setup.controller_name;
+  sum.controller_type = setup.controller_type;
+  sum.status = result.status;
+  sum.reason = result.reason;
+  sum.t_end = result.t_end;
+  sum.steps = result.steps;
+  sum.wall_seconds = wall;
+  sum.metrics = sink.Finish(result);
+  sum.peak_rss_mib = PeakRssMib();
+  *plot_log = sink.TakePlotLog();
+  return sum;
 }
 
 }  // namespace
 
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir, const RunOutputOptions& opt) {
   output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
-  sim::RunResult result;
-  RunSummary sum = RunOne(s, i, opt, &result);
-  output::WriteLogCsv(result.log, stage.dir() / "log.csv");
+  sim::Log plot_log;
+  RunSummary sum = RunOne(s, i, opt, stage.dir(), out_dir, &plot_log);
   WriteText(stage.dir() / "metrics.json", RunSummaryJson(sum).Dump(2) + "\n");
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
-  MaybePlot(s, {{sum.controller, &result.log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
+  MaybePlot(s, {{sum.controller, &plot_log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
   stage.Commit();
   return sum;
 }
 
 std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_dir, const RunOutputOptions& opt) {
   output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
-  std::vector<sim::RunResult> results(s.num_controllers());
+  std::vector<sim::Log> plot_logs(s.num_controllers());
   std::vector<RunSummary> sums;
   for (std::size_t i = 0; i < s.num_controllers(); ++i) {
-    sums.push_back(RunOne(s, i, opt, &results[i]));
-    const fs::path d = stage.dir() / sums.back().controller;
+    const fs::path d = stage.dir() / s.controller_name(i);
     fs::create_directories(d);
-    output::WriteLogCsv(results[i].log, d / "log.csv");
+    sums.push_back(RunOne(s, i, opt, d, out_dir, &plot_logs[i]));
     WriteText(d / "metrics.json", RunSummaryJson(sums.back()).Dump(2) + "\n");
   }
   output::Json all = output::Json::Object();
@@ -179,7 +309,7 @@ std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_d
   WriteText(stage.dir() / "metrics.md", "# " + s.name() + "\n\n" + MetricsTable(sums, true));
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
   std::vector<output::PlotSeries> series;
-  for (std::size_t i = 0; i < sums.size(); ++i) series.push_back({sums[i].controller, &results[i].log});
+  for (std::size_t i = 0; i < sums.size(); ++i) series.push_back({sums[i].controller, &plot_logs[i]});
   MaybePlot(s, series, stage.dir() / "plots", s.name(), opt);
   stage.Commit();
   return sums;

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
@@ -26,6 +28,31 @@ long StepsPer(double period, double dt, const char* what) {
 }
 
 bool HasLockedRotation(DofMask m) { return m.has(3) || m.has(4) || m.has(5); }
+
+/// MemAvailable of /proc/meminfo in bytes; 0 when it cannot be read (no check then).
+std::uint64_t AvailableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::uint64_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024;
+  }
+  return 0;
+}
+
+/// An in-memory log (Run, RunInto) is reserved up front: refuse one that cannot fit, before the
+/// run starts, instead of dying with bad_alloc part-way (RunStreaming is not limited).
+void CheckLogFitsInMemory(std::size_t rows, int columns) {
+  const double bytes = static_cast<double>(rows) * static_cast<double>(columns) * sizeof(double);
+  const std::uint64_t available = AvailableMemoryBytes();
+  if (available == 0 || bytes <= 0.8 * static_cast<double>(available)) return;
+  throw Error("the run's log would need " + FormatNumber(bytes / (1 << 30), 3) + " GiB in memory (" +
+              std::to_string(rows) + " rows of " + std::to_string(columns) + " columns) but " +
+              FormatNumber(static_cast<double>(available) / (1 << 30), 3) +
+              " GiB are available: raise simulation.log_period or shorten simulation.duration (the CLI's run and "
+              "compare stream the log to disk and are not limited by this)");
+}
 
 }  // namespace
 
@@ -138,6 +165,18 @@ RunResult Simulator::Run(const InitialState& x0, std::uint64_t seed, const Progr
 
 void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* result_ptr,
                         const ProgressFn& progress) const {
+  RunImpl(x0, seed, result_ptr, progress, nullptr, 0);
+}
+
+void Simulator::RunStreaming(const InitialState& x0, std::uint64_t seed, LogSink* sink, RunResult* result,
+                             const ProgressFn& progress, std::size_t chunk_rows) const {
+  UVTRACK_CHECK(sink != nullptr, "RunStreaming needs a log sink");
+  UVTRACK_CHECK(chunk_rows > 0, "RunStreaming needs chunk_rows > 0");
+  RunImpl(x0, seed, result, progress, sink, chunk_rows);
+}
+
+void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* result_ptr, const ProgressFn& progress,
+                        LogSink* sink, std::size_t chunk_rows) const {
   const Plant& plant = *plant_;
   const auto& act_model = plant.actuation();
   const DofMask locked = plant.vehicle().locked();
@@ -234,7 +273,12 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
   RunResult& result = *result_ptr;
   result.reason.clear();
   Log& log = result.log;
-  log.Reserve(static_cast<std::size_t>(n_steps_ / log_every_ + 2));
+  if (sink) {
+    log.Reserve(std::min(max_log_rows(), chunk_rows));
+  } else {
+    CheckLogFitsInMemory(max_log_rows(), log.num_columns());
+    log.Reserve(max_log_rows());
+  }
 
   std::vector<double> telemetry(tel_names.size(), 0.0);
   std::vector<double> channels(channel_names.size(), 0.0);
@@ -373,6 +417,15 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
         }
       }
       log.Set(row, c_ns, compute_ns);
+      if (sink && log.rows() >= chunk_rows) {
+        const bool go_on = sink->Consume(log);
+        log.ClearRows();
+        if (!go_on) {
+          result.status = RunStatus::kStopped;
+          result.reason = "the log output failed at t = " + FormatNumber(t, 6) + " s";
+          break;
+        }
+      }
     }
     if (k >= n_steps_) break;
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(n_steps_));
@@ -395,6 +448,14 @@ void Simulator::RunInto(const InitialState& x0, std::uint64_t seed, RunResult* r
       }
       const Quaternion qf = math::QuaternionFromEuler(rpy);
       x.segment<4>(kQ) << qf.w(), qf.x(), qf.y(), qf.z();
+    }
+  }
+  if (sink && log.rows() > 0) {
+    const bool go_on = sink->Consume(log);
+    log.ClearRows();
+    if (!go_on && result.status == RunStatus::kReachedEnd) {
+      result.status = RunStatus::kStopped;
+      result.reason = "the log output failed at the end of the run";
     }
   }
   if (progress) progress(1.0);

@@ -1101,5 +1101,44 @@ TEST_F(CliTest, ATruncatedFigureFailsTheCommandAndLeavesNothing) {
   for (const auto& name : ListDir(Out())) EXPECT_EQ(name.find(".partial-"), std::string::npos) << name;
 }
 
+// Issue 14 item 5: the log is streamed to disk, so memory does not grow with the duration. The
+// default scenario for 2000 s logged at every plant step is 200 001 rows; held in memory (as
+// before) its log alone was about 190 MB. The metrics.json `resources` block reports the peak.
+TEST_F(CliTest, LongRunsStreamTheLogWithBoundedMemory) {
+  CliOptions o;
+  o.timeout_seconds = 600;
+  const CliResult r = RunCli({"run", (SourceDir() / "scenarios" / "default.yaml").string(), "--set",
+                              "simulation.duration=2000", "--set", "simulation.log_period=0.01", "--out",
+                              Out().string(), "--no-plots"},
+                             o);
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "peak memory ")) << r.Describe();
+  const std::string metrics = ReadFile(Out() / "metrics.json");
+  const auto at = metrics.find("\"peak_rss_mib\": ");
+  ASSERT_NE(at, std::string::npos) << metrics;
+  const double peak = std::stod(metrics.substr(at + 16));
+  EXPECT_GT(peak, 1.0);
+  EXPECT_LT(peak, 100.0) << "the whole log would be ~190 MB";
+  EXPECT_EQ(LastValue(Out() / "log.csv", "t"), 2000.0);
+  EXPECT_GT(fs::file_size(Out() / "log.csv"), 100'000'000u);
+}
+
+// A run whose log.csv cannot fit on the output's file system stops at once with exit 2 and the
+// keys to change, leaving nothing behind (4.99e6 s logged every 0.01 s: ~500 million rows).
+TEST_F(CliTest, ALogThatCannotFitOnTheDiskIsRefusedAtTheStart) {
+  const CliResult r = RunCli({"run", (SourceDir() / "scenarios" / "default.yaml").string(), "--set",
+                              "simulation.duration=4.99e6", "--set", "simulation.log_period=0.01", "--out",
+                              Out().string(), "--no-plots", "-q"});
+  EXPECT_EQ(r.exit_code, 2) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "log.csv would need about")) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "simulation.log_period")) << r.Describe();
+  EXPECT_FALSE(fs::exists(Out()));
+  for (const auto& name : ListDir(Out().parent_path())) {
+    EXPECT_EQ(name.find(".partial"), std::string::npos) << "staging folder left behind: " << name;
+  }
+}
+
+
 }  // namespace
+
 }  // namespace uvtrack

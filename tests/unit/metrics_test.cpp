@@ -673,5 +673,132 @@ TEST(ModelMatchMae, MeanAbsoluteErrorPerStateWithInterpolationAndWrappedAngles) 
   EXPECT_NEAR(ModelMatchMae(make(ts, false), short_actual, TimeWindow::Between(0.0, 2.5)).mae[3], 0.04, 1e-12);
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Streaming: StandardMetricsAccumulator fed in chunks (logs streamed to disk, issue 14 item 5).
+
+/// Rows [begin, end) of a log as a log of their own.
+sim::Log Rows(const sim::Log& log, std::size_t begin, std::size_t end) {
+  std::vector<std::vector<double>> cols;
+  for (int c = 0; c < log.num_columns(); ++c) {
+    const auto& v = log.column(c);
+    cols.emplace_back(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end));
+  }
+  return sim::Log::FromColumns(log.names(), std::move(cols));
+}
+
+/// FullLog with every column varying: saturation toggling, chattering tau, compute_ns spread.
+sim::Log RichLog() {
+  sim::Log base = FullLog();
+  std::vector<std::vector<double>> cols;
+  for (int c = 0; c < base.num_columns(); ++c) cols.push_back(base.column(c));
+  const auto& t = base.column("t");
+  for (int c = 0; c < base.num_columns(); ++c) {
+    const std::string& n = base.names()[static_cast<std::size_t>(c)];
+    auto& v = cols[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const double s = t[k];
+      if (n == "saturated") v[k] = (k / 37) % 2 == 0 ? 1.0 : 0.0;
+      if (n == "compute_ns") v[k] = 800.0 + 700.0 * std::sin(0.37 * static_cast<double>(k)) + (k % 97 == 0 ? 9e4 : 0.0);
+      if (n.rfind("tau", 0) == 0) v[k] += 3.0 * std::sin(50.0 * s + static_cast<double>(c));
+      if (n == "err.pos") v[k] = std::abs(2.0 * std::exp(-s) * std::cos(3.0 * s));
+    }
+  }
+  return sim::Log::FromColumns(base.names(), std::move(cols));
+}
+
+void ExpectSameMetrics(const MetricSet& a, const MetricSet& b) {
+  ASSERT_EQ(Names(a), Names(b));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double x = a.metrics[i].value, y = b.metrics[i].value;
+    if (std::isnan(x) || std::isnan(y)) {
+      EXPECT_TRUE(std::isnan(x) && std::isnan(y)) << a.metrics[i].name;
+    } else {
+      EXPECT_EQ(x, y) << a.metrics[i].name;
+    }
+  }
+}
+
+TEST(MetricsStreaming, ChunksGiveTheSameMetricsBitForBit) {
+  const sim::Log log = RichLog();
+  MetricOptions opt;
+  opt.window = TimeWindow::Between(0.5, 9.0);
+  opt.settling_band = 0.05;
+  opt.settling_fraction = 0.2;
+  opt.overshoot = true;
+  const MetricSet whole = ComputeStandardMetrics(log, opt);
+  for (const std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{37}, std::size_t{1000}}) {
+    StandardMetricsAccumulator acc(log.names(), opt);
+    for (std::size_t b = 0; b < log.rows(); b += chunk) acc.Add(Rows(log, b, std::min(b + chunk, log.rows())));
+    EXPECT_EQ(acc.rows_seen(), log.rows());
+    ExpectSameMetrics(acc.Finish(), whole);
+  }
+  // The fold against the individual functions (separate implementations in metrics.cpp).
+  EXPECT_EQ(whole.Value("pos_rmse"), PositionErrorStatistics(log, opt.window).rmse);
+  EXPECT_EQ(whole.Value("pos_mne"), PositionErrorStatistics(log, opt.window).mne);
+  EXPECT_EQ(whole.Value("settling_time_pos"), *SettlingTime(log, "err.pos", 0.05, opt.window));
+  EXPECT_EQ(whole.Value("settling_time_pos_rel"), *SettlingTimeRelative(log, "err.pos", 0.2, opt.window));
+  for (int i = 0; i < 6; ++i) {
+    const DofErrorStats d = DofErrorStatistics(log, i, opt.window);
+    const std::string eta(kEtaNames[i]);
+    EXPECT_EQ(whole.Value(eta + "_rmse"), d.rmse) << eta;
+    EXPECT_EQ(whole.Value(eta + "_iae"), d.iae) << eta;
+    EXPECT_EQ(whole.Value(eta + "_itae"), d.itae) << eta;
+    EXPECT_EQ(whole.Value(eta + "_max"), d.max_abs) << eta;
+    const auto o = Overshoot(log, ErrorColumn(i), opt.window);
+    if (o) {
+      EXPECT_EQ(whole.Value(eta + "_overshoot"), *o) << eta;
+    }
+  }
+  EXPECT_EQ(whole.Value("effort"), ControlEffort(log, TauSignal::kApplied, DofMask::All(), opt.window));
+  EXPECT_EQ(whole.Value("effort_cmd"), ControlEffort(log, TauSignal::kCommanded, DofMask::All(), opt.window));
+  const TauVariation tv = TauTotalVariation(log, TauSignal::kApplied, DofMask::All(), opt.window);
+  EXPECT_EQ(whole.Value("tv_tau"), tv.total);
+  EXPECT_EQ(whole.Value("tv_tau_per_s"), tv.per_second);
+  EXPECT_EQ(whole.Value("saturated_fraction"), SaturatedFraction(log, opt.window));
+  EXPECT_GT(whole.Value("saturated_fraction"), 0.3);
+  const ComputeTimeStats c = ComputeTimeStatistics(log, opt.window);
+  EXPECT_EQ(whole.Value("compute_ns_mean"), c.mean_ns);
+  EXPECT_EQ(whole.Value("compute_ns_p99"), c.p99_ns);
+  EXPECT_EQ(whole.Value("compute_ns_max"), c.max_ns);
+}
+
+TEST(MetricsStreaming, PercentileFromTheHistogramBeyondTheExactLimit) {
+  const sim::Log log = RichLog();
+  MetricOptions opt;
+  StandardMetricsAccumulator acc(log.names(), opt, /*exact_percentile_limit=*/100);
+  for (std::size_t b = 0; b < log.rows(); b += 64) acc.Add(Rows(log, b, std::min(b + 64, log.rows())));
+  const MetricSet streamed = acc.Finish();
+  const double exact = ComputeTimeStatistics(log).p99_ns;
+  EXPECT_NE(streamed.Value("compute_ns_p99"), exact);  // estimated...
+  EXPECT_NEAR(streamed.Value("compute_ns_p99"), exact, 5e-4 * exact);  // ...to 0.05 %
+  EXPECT_NE(streamed.Find("compute_ns_p99")->description.find("histogram"), std::string::npos);
+  EXPECT_EQ(streamed.Value("compute_ns_mean"), ComputeStandardMetrics(log).Value("compute_ns_mean"));
+  EXPECT_EQ(streamed.Value("pos_rmse"), ComputeStandardMetrics(log).Value("pos_rmse"));
+}
+
+TEST(MetricsStreaming, ErrorsNameTheGlobalRowAndTheWindow) {
+  const sim::Log log = RichLog();
+  {
+    StandardMetricsAccumulator acc(log.names(), {});
+    acc.Add(Rows(log, 500, 600));
+    ExpectErrorContains([&] { acc.Add(Rows(log, 0, 10)); }, "t decreases at row 100");
+  }
+  {
+    MetricOptions late;
+    late.window = TimeWindow::After(50.0);
+    StandardMetricsAccumulator acc(log.names(), late);
+    acc.Add(log);
+    ExpectErrorContains([&] { (void)acc.Finish(); }, "contains no log samples (the log spans [0, 10] s)");
+  }
+  {
+    StandardMetricsAccumulator acc(log.names(), {});
+    ExpectErrorContains([&] { (void)acc.Finish(); }, "the log has no rows");
+    acc.Add(Rows(log, 0, 1));
+    ExpectErrorContains([&] { (void)acc.Finish(); }, "at least two samples");
+  }
+  ExpectErrorContains([&] { StandardMetricsAccumulator({"t", "err.pos"}, {}); }, "no column 'err.att'");
+}
+
 }  // namespace
 }  // namespace uvtrack::metrics

@@ -357,5 +357,86 @@ TEST(SimulatorTest, RunIntoReusesTheLogAndGivesTheSameResult) {
   EXPECT_EQ(reused.steps, fresh.steps);
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Streaming: the log in chunks (bounded memory for long runs, issue 14 item 5).
+
+/// Collects the chunks it receives; optionally refuses after `fail_after` chunks.
+class CollectingSink final : public sim::LogSink {
+ public:
+  explicit CollectingSink(int fail_after = -1) : fail_after_(fail_after) {}
+  bool Consume(const sim::Log& rows) override {
+    if (fail_after_ >= 0 && chunks_ >= fail_after_) return false;
+    ++chunks_;
+    max_chunk_ = std::max(max_chunk_, rows.rows());
+    if (columns_.empty()) columns_.resize(static_cast<std::size_t>(rows.num_columns()));
+    for (int c = 0; c < rows.num_columns(); ++c) {
+      const auto& v = rows.column(c);
+      columns_[static_cast<std::size_t>(c)].insert(columns_[static_cast<std::size_t>(c)].end(), v.begin(), v.end());
+    }
+    return true;
+  }
+  int chunks_ = 0;
+  std::size_t max_chunk_ = 0;
+  std::vector<std::vector<double>> columns_;
+
+ private:
+  int fail_after_;
+};
+
+TEST(SimulatorStreaming, ChunksConcatenateToTheInMemoryLog) {
+  model::VehicleParams p = Sphere();
+  p.D_lin = Vector6(50, 50, 50, 5, 5, 5).asDiagonal();
+  Vector6 tau;
+  tau << 20, -5, 3, 0.5, -1, 2;
+  auto s = MakeSim(p, std::make_shared<ConstantForceController>(tau), sim::SimulationConfig{0.01, 0.01, 5.0});
+  const sim::RunResult whole = s->Run({}, 3);
+  EXPECT_LE(whole.log.rows(), s->max_log_rows());
+  for (const std::size_t chunk : {std::size_t{1}, std::size_t{7}, std::size_t{4096}}) {
+    CollectingSink sink;
+    sim::RunResult streamed;
+    s->RunStreaming({}, 3, &sink, &streamed, {}, chunk);
+    EXPECT_EQ(streamed.status, whole.status);
+    EXPECT_EQ(streamed.steps, whole.steps);
+    EXPECT_EQ(streamed.log.names(), whole.log.names());
+    EXPECT_EQ(streamed.log.rows(), 0u) << "the rows went to the sink";
+    EXPECT_LE(sink.max_chunk_, chunk);
+    EXPECT_EQ(static_cast<std::size_t>(sink.chunks_), (whole.log.rows() + chunk - 1) / chunk);
+    ASSERT_EQ(sink.columns_.size(), static_cast<std::size_t>(whole.log.num_columns()));
+    for (int c = 0; c < whole.log.num_columns(); ++c) {
+      if (whole.log.deterministic(c)) {
+        EXPECT_EQ(sink.columns_[static_cast<std::size_t>(c)], whole.log.column(c)) << whole.log.names()[c];
+      }
+    }
+  }
+}
+
+TEST(SimulatorStreaming, ASinkThatFailsStopsTheRun) {
+  auto s = MakeSim(Sphere(), std::make_shared<ConstantForceController>(Vector6::Zero()),
+                   sim::SimulationConfig{0.01, 0.01, 5.0});
+  CollectingSink sink(/*fail_after=*/2);
+  sim::RunResult r;
+  s->RunStreaming({}, 1, &sink, &r, {}, 10);
+  EXPECT_EQ(r.status, sim::RunStatus::kStopped);
+  EXPECT_NE(r.reason.find("log output failed"), std::string::npos) << r.reason;
+  EXPECT_EQ(sink.chunks_, 2);
+  EXPECT_LT(r.t_end, 1.0);
+}
+
+TEST(SimulatorStreaming, AnInMemoryLogThatCannotFitIsRefusedBeforeTheRun) {
+  // 1e12 steps: a log of ~1e12 rows cannot be reserved on any machine; the run refuses with the
+  // keys to change instead of dying with bad_alloc.
+  sim::SimulationConfig cfg{0.01, 0.01, 1e10};
+  auto s = MakeSim(Sphere(), std::make_shared<ConstantForceController>(Vector6::Zero()), cfg);
+  try {
+    (void)s->Run({}, 1);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("GiB in memory"), std::string::npos) << what;
+    EXPECT_NE(what.find("simulation.log_period"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace uvtrack

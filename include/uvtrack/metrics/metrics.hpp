@@ -16,6 +16,7 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -235,6 +236,35 @@ struct MetricSet {
   const Metric* Find(std::string_view name) const;
   /// Throws uvtrack::Error when absent.
   double Value(std::string_view name) const;
+};
+
+/// Streaming form of the standard set: a fold over the log's rows, fed in chunks in time order
+/// (a long run's log streamed to disk never has to be in memory at once). The result equals
+/// ComputeStandardMetrics of the concatenated chunks bit for bit -- ComputeStandardMetrics is
+/// this accumulator fed with one chunk -- except compute_ns_p99 once more than
+/// `exact_percentile_limit` compute_ns samples have been seen: the exact values are then folded
+/// into a histogram of logarithmic bins 0.1 % wide and the percentile is read from it (relative
+/// error below 0.05 %; the metric's description says so). Memory: O(exact_percentile_limit)
+/// plus a fixed 0.3 MB, whatever the number of rows.
+/// Errors are those of ComputeStandardMetrics: option errors and missing columns when built,
+/// a non-finite or decreasing time in Add (with the global row index), an empty log or window and
+/// a window too short for a time average in Finish.
+class StandardMetricsAccumulator {
+ public:
+  StandardMetricsAccumulator(const std::vector<std::string>& column_names, const MetricOptions& options,
+                             std::size_t exact_percentile_limit = std::numeric_limits<std::size_t>::max());
+  ~StandardMetricsAccumulator();
+  StandardMetricsAccumulator(StandardMetricsAccumulator&&) noexcept;
+  StandardMetricsAccumulator& operator=(StandardMetricsAccumulator&&) noexcept;
+  /// Consumes every row of `chunk`, whose columns must be the ones given at construction.
+  void Add(const sim::Log& chunk);
+  /// The metric set of every row added so far.
+  MetricSet Finish() const;
+  std::size_t rows_seen() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The standard set, in this order (names for the selected DOFs only, eta = x y z phi theta psi):

@@ -10,8 +10,11 @@
 //    e.g. 0.1, -0, 1e+300, 5e-324; non-finite values are written nan, inf, -inf.
 #pragma once
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "uvtrack/sim/log.hpp"
 
@@ -20,6 +23,35 @@ namespace uvtrack::output {
 /// Writes the deterministic columns of `log` to `path` (created or overwritten).
 /// Throws uvtrack::Error when the file cannot be written or a column name cannot be represented.
 void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path);
+
+/// The same file written incrementally, for a log that arrives in chunks (a streamed run,
+/// sim::LogSink): the header when built, the rows of each chunk on Append, in order. The bytes
+/// equal WriteLogCsv's of the concatenated chunks. Throws as WriteLogCsv; a failed write throws
+/// uvtrack::WriteError. Destroying an unclosed writer closes the file without checking.
+class LogCsvWriter {
+ public:
+  /// Opens `path` and writes the header of `columns`' deterministic columns.
+  LogCsvWriter(const sim::Log& columns, std::filesystem::path path);
+  ~LogCsvWriter();
+  LogCsvWriter(const LogCsvWriter&) = delete;
+  LogCsvWriter& operator=(const LogCsvWriter&) = delete;
+  /// Appends every row of `rows` (same columns as at construction).
+  void Append(const sim::Log& rows);
+  /// Writes what is buffered and closes the file; checked.
+  void Close();
+  /// Bytes handed to the file so far (header included).
+  std::uint64_t bytes_written() const { return bytes_; }
+  /// Bytes formatted so far, written or still buffered.
+  std::uint64_t bytes_buffered() const { return bytes_ + buf_.size(); }
+
+ private:
+  void Flush();
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+  std::vector<int> cols_;
+  std::string buf_;
+  std::uint64_t bytes_ = 0;
+};
 
 /// Reads a file in the format above (strict). Every column of the result is marked deterministic.
 /// Throws uvtrack::Error "<file>:<line>: ..." on a malformed header, a row with the wrong number of

@@ -31,8 +31,12 @@ struct RunSummary {
   double t_end = 0.0;
   std::size_t steps = 0;
   double wall_seconds = 0.0;
+  double peak_rss_mib = 0.0;  ///< peak resident memory of the process after the run (run, compare)
   metrics::MetricSet metrics;
 };
+
+/// Peak resident memory of this process so far (getrusage), MiB; NaN when unavailable.
+double PeakRssMib();
 
 /// Simulates controller i of the scenario (no files written).
 sim::RunResult Simulate(const Scenario& s, std::size_t i, std::ostream* progress = nullptr);
@@ -48,6 +52,8 @@ RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunRes
 output::Json RunSummaryJson(const RunSummary& r);
 
 /// `uvtrack run`: one controller; writes out_dir/{log.csv, metrics.json, resolved_scenario.yaml, plots/}.
+/// The log is streamed to log.csv while the run goes (memory bounded whatever the duration;
+/// docs/outputs.md, "Long runs"), as in CompareAndWrite.
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const std::filesystem::path& out_dir,
                        const RunOutputOptions& opt);
 

@@ -99,6 +99,16 @@ class Plant {
 /// Progress callback: fraction done in [0, 1]. Called at most ~100 times per run.
 using ProgressFn = std::function<void(double)>;
 
+/// Receives a streamed run's log in chunks (Simulator::RunStreaming): after every `chunk_rows`
+/// rows and once at the end with the rest, the simulator passes its log holding just those rows,
+/// then clears them. Consume must not throw: it returns false to stop the run (status
+/// kStopped), keeping whatever went wrong for its owner to report.
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  virtual bool Consume(const Log& rows) = 0;
+};
+
 class Simulator {
  public:
   /// Throws uvtrack::Error on inconsistent configuration (periods not multiples of dt, ...).
@@ -110,6 +120,13 @@ class Simulator {
   /// memory is reused (no fresh allocation or page faults for Monte Carlo sweeps); the outcome is
   /// identical to Run's.
   void RunInto(const InitialState& x0, std::uint64_t seed, RunResult* result, const ProgressFn& progress = {}) const;
+  /// Same as Run, with the log streamed to `sink` in chunks of `chunk_rows` rows instead of kept:
+  /// memory stays bounded whatever the duration. On return result->log has the columns and no
+  /// rows; every row went to the sink, in order. The rows are identical to Run's.
+  void RunStreaming(const InitialState& x0, std::uint64_t seed, LogSink* sink, RunResult* result,
+                    const ProgressFn& progress = {}, std::size_t chunk_rows = 4096) const;
+  /// Upper bound of the rows a run logs (the duration's samples plus the final one).
+  std::size_t max_log_rows() const { return static_cast<std::size_t>(n_steps_ / log_every_ + 2); }
 
   const SimulationConfig& config() const { return config_; }
   const sensors::SensorSuite& sensors() const { return sensors_; }
@@ -119,6 +136,8 @@ class Simulator {
   control::ControlContext context() const;
 
  private:
+  void RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* result, const ProgressFn& progress,
+               LogSink* sink, std::size_t chunk_rows) const;
   std::shared_ptr<const Plant> plant_;
   std::shared_ptr<const reference::ReferenceGenerator> reference_;
   std::shared_ptr<const control::Controller> controller_;
