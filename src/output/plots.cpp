@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include "uvtrack/common/error.hpp"
@@ -158,6 +159,9 @@ void CheckOptions(const PlotOptions& o) {
   if (o.max_points < 4) throw Error("plot max_points must be >= 4");
   if (!o.png && !o.svg) throw Error("no plot format selected (png and svg are both off)");
   if (o.gnuplot.empty()) throw Error("no gnuplot executable given");
+  for (const auto& l : o.channel_limits) {
+    if (l.min > l.max) throw Error("plot limits of actuator channel '" + l.channel + "' are inverted (min > max)");
+  }
 }
 
 bool SameReference(const Run& a, const Run& b, const std::vector<std::string>& cols) {
@@ -271,7 +275,7 @@ struct Panel {
 
 std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels) {
   const int n = static_cast<int>(panels.size());
-  const int cols = n <= 3 ? 1 : 2;
+  const int cols = n <= 3 ? 1 : n <= 8 ? 2 : n <= 12 ? 3 : 4;  // up to 16 panels (thrusters)
   const int rows = (n + cols - 1) / cols;
   std::string s;
   s += "  reset\n";
@@ -289,7 +293,7 @@ std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels
     s += titled ? "  set key\n" : "  unset key\n";
     s += panels[i].setup;
     s += PlotCommand("plot", panels[i].curves);
-    if (!panels[i].setup.empty()) s += "  unset arrow\n  set autoscale y\n";
+    if (!panels[i].setup.empty()) s += "  unset arrow\n  set autoscale y\n  set ytics autofreq\n";
   }
   s += "  unset multiplot\n";
   return s;
@@ -496,9 +500,24 @@ std::string WindowLines(const PlotOptions& o, const std::vector<Run>& runs) {
   return s;
 }
 
-std::string SeriesBody(std::string_view data, const std::string& title, const std::vector<SeriesSpec>& specs,
-                       const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window = {}) {
+// The columns of each run's data file, for figures that a run may take part in only partly or
+// not at all (actuators, current): a run is drawn on a panel only when its file has the panel's
+// column. Null: every run has every column.
+using Available = std::vector<std::vector<std::string>>;
+
+bool Has(const Available* available, std::size_t k, const std::string& column) {
+  if (!available) return true;
+  const auto& v = (*available)[k];
+  return std::find(v.begin(), v.end(), column) != v.end();
+}
+
+std::vector<Panel> SeriesPanels(std::string_view data, const std::vector<SeriesSpec>& specs,
+                                const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window,
+                                const Available* available = nullptr) {
   std::vector<Panel> panels;
+  // A run's legend entries go into the first panel that draws it (the first panel, unless the
+  // run lacks that panel's column).
+  std::vector<bool> in_legend(runs.size(), false);
   for (const auto& sp : specs) {
     const bool first = panels.empty();
     Panel p{sp.y_label, {}, true, sp.setup + window};
@@ -506,15 +525,19 @@ std::string SeriesBody(std::string_view data, const std::string& title, const st
       return sp.degrees ? "using 't':(column('" + c + "')*deg)" : "using 't':'" + c + "'";
     };
     for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (!Has(available, k, sp.column)) continue;
+      const bool titled = !in_legend[k];
+      in_legend[k] = true;
       const std::string file = DataFile(runs[k], data);
       const std::string lt = std::to_string(Style(k)) + Width(k, runs.size());
       if (sp.cmd_column.empty()) {
-        p.curves.push_back({using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(first, runs[k].label), file});
+        p.curves.push_back({using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(titled, runs[k].label), file});
       } else {
         p.curves.push_back(
-            {using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(first, runs[k].label + " applied"), file});
+            {using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(titled, runs[k].label + " applied"), file});
+        if (!Has(available, k, sp.cmd_column)) continue;
         p.curves.push_back({using_col(sp.cmd_column) + " with lines lt " + lt + " dt (6,4) " +
-                                PanelTitle(first, runs[k].label + " commanded"),
+                                PanelTitle(titled, runs[k].label + " commanded"),
                             file});
       }
     }
@@ -528,10 +551,31 @@ std::string SeriesBody(std::string_view data, const std::string& title, const st
     }
     panels.push_back(std::move(p));
   }
-  return PanelGrid(title, panels);
+  return panels;
+}
+
+std::string SeriesBody(std::string_view data, const std::string& title, const std::vector<SeriesSpec>& specs,
+                       const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window = {}) {
+  return PanelGrid(title, SeriesPanels(data, specs, runs, refs, window));
 }
 
 bool IsPath(Figure f) { return f == Figure::kPath3d || f == Figure::kPathXy || f == Figure::kPathXz; }
+
+// A panel's y range spanning the finite values [lo, hi] and the finite limits lim_lo, lim_hi,
+// which are drawn as red dotted lines.
+std::string LimitedRange(double lo, double hi, double lim_lo, double lim_hi) {
+  std::string s;
+  for (double lim : {lim_lo, lim_hi}) {
+    if (!std::isfinite(lim)) continue;
+    lo = std::min(lo, lim);
+    hi = std::max(hi, lim);
+    s += HorizontalLine(lim, "lc rgb '#d62728' lw 1.2 dt (1,2)");
+  }
+  if (!(lo <= hi)) return s;  // no finite value and no limit
+  const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1.0, 0.1 * std::abs(hi));
+  s += "  set yrange [" + FormatNumber(lo - pad, 10) + ":" + FormatNumber(hi + pad, 10) + "]\n";
+  return s;
+}
 
 // The control-input panel of DOF i: its y range spans the applied force of every run and the
 // finite actuation limits (drawn as red dotted lines), so a commanded spike far beyond what the
@@ -545,18 +589,254 @@ std::string InputPanelSetup(const PlotOptions& o, const std::vector<Run>& runs, 
       hi = std::max(hi, v);
     }
   }
-  const double tmin = o.tau_min[static_cast<std::size_t>(i)], tmax = o.tau_max[static_cast<std::size_t>(i)];
-  std::string s;
-  for (double lim : {tmin, tmax}) {
-    if (!std::isfinite(lim)) continue;
-    lo = std::min(lo, lim);
-    hi = std::max(hi, lim);
-    s += HorizontalLine(lim, "lc rgb '#d62728' lw 1.2 dt (1,2)");
+  return LimitedRange(lo, hi, o.tau_min[static_cast<std::size_t>(i)], o.tau_max[static_cast<std::size_t>(i)]);
+}
+
+// ---------------------------------------------------------------- actuators figure
+
+constexpr std::string_view kCommandSuffix = ".cmd";
+
+int DofIndex(std::string_view name) {
+  for (std::size_t i = 0; i < kTauNames.size(); ++i) {
+    if (kTauNames[i] == name) return static_cast<int>(i);
   }
-  if (!(lo <= hi)) return s;  // nothing finite was applied
-  const double pad = hi > lo ? 0.08 * (hi - lo) : std::max(1.0, 0.1 * std::abs(hi));
-  s += "  set yrange [" + FormatNumber(lo - pad, 10) + ":" + FormatNumber(hi + pad, 10) + "]\n";
-  return s;
+  return -1;
+}
+
+// The actuator channels of a log (columns act.<name>), without the prefix, in log order.
+std::vector<std::string> ActuatorChannels(const sim::Log& log) {
+  std::vector<std::string> v;
+  for (const auto& name : log.names()) {
+    if (name.starts_with("act.") && name.size() > 4) v.push_back(name.substr(4));
+  }
+  return v;
+}
+
+// "<name>.cmd" next to a channel "<name>" is that channel's held command (thrusters with
+// propeller-speed dynamics or a reversal gate); it is drawn dashed on the channel's panel.
+bool IsCommandChannel(const sim::Log& log, const std::string& channel) {
+  return channel.ends_with(kCommandSuffix) &&
+         log.has("act." + channel.substr(0, channel.size() - kCommandSuffix.size()));
+}
+
+// The generalized-force actuation's channels are the applied force of the actuated DOFs: the
+// same numbers as tau.<DOF>, already on control_inputs.
+bool CopiesTau(const sim::Log& log, const std::string& channel) {
+  if (DofIndex(channel) < 0 || !log.has("tau." + channel)) return false;
+  return log.column("act." + channel) == log.column("tau." + channel);
+}
+
+// Thrusters' channels are thrusts (N); channels named after a DOF are its force or moment.
+std::string ChannelUnit(const std::string& channel) {
+  const int i = DofIndex(channel);
+  return i >= 3 ? "N m" : "N";
+}
+
+struct ActuatorPlan {
+  std::vector<std::string> panels;  // channels drawn, one panel each, in the order first seen
+  std::vector<bool> commanded;      // per panel: some run logs its "<name>.cmd"
+  Available columns;                // per run: the act.* columns of its data file (empty: none)
+};
+
+// The panels of the actuators figure: every channel of the runs that log channels other than
+// copies of tau.* (a run with none is left out). No panels: the figure is not drawn.
+ActuatorPlan PlanActuators(const std::vector<Run>& runs) {
+  ActuatorPlan plan;
+  for (const auto& r : runs) {
+    const auto channels = ActuatorChannels(*r.log);
+    std::vector<std::string> cols;
+    const bool own = std::any_of(channels.begin(), channels.end(),
+                                 [&](const std::string& c) { return !CopiesTau(*r.log, c); });
+    if (own) {
+      for (const auto& c : channels) {
+        CheckPlotColumnName("act." + c);
+        cols.push_back("act." + c);
+        const bool cmd = IsCommandChannel(*r.log, c);
+        const std::string base = cmd ? c.substr(0, c.size() - kCommandSuffix.size()) : c;
+        const auto at = std::find(plan.panels.begin(), plan.panels.end(), base);
+        const auto i = static_cast<std::size_t>(at - plan.panels.begin());
+        if (at == plan.panels.end()) {
+          plan.panels.push_back(base);
+          plan.commanded.push_back(false);
+        }
+        if (cmd) plan.commanded[i] = true;
+      }
+    }
+    plan.columns.push_back(std::move(cols));
+  }
+  return plan;
+}
+
+const ChannelLimits* FindLimits(const PlotOptions& o, const std::string& channel) {
+  for (const auto& l : o.channel_limits) {
+    if (l.channel == channel) return &l;
+  }
+  return nullptr;
+}
+
+// An actuator panel's y range spans the applied values of every run, the held commands (cut off
+// at the limits) and the channel's finite limits (drawn red dotted), as on control_inputs.
+std::string ActuatorPanelSetup(const PlotOptions& o, const std::vector<Run>& runs, const ActuatorPlan& plan,
+                               std::size_t i) {
+  const std::string& channel = plan.panels[i];
+  const ChannelLimits* lim = FindLimits(o, channel);
+  const double lmin = lim ? lim->min : -std::numeric_limits<double>::infinity();
+  const double lmax = lim ? lim->max : std::numeric_limits<double>::infinity();
+  const std::string applied = "act." + channel, command = applied + std::string(kCommandSuffix);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    for (const std::string* c : {&applied, &command}) {
+      if (!Has(&plan.columns, k, *c)) continue;
+      const bool cmd = c == &command;
+      for (double v : runs[k].log->column(*c)) {
+        if (!std::isfinite(v)) continue;
+        if (cmd) v = std::max(lmin, std::min(lmax, v));
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+  }
+  return LimitedRange(lo, hi, lmin, lmax);
+}
+
+std::string ActuatorsBody(const PlotOptions& o, const std::vector<Run>& runs, const ActuatorPlan& plan,
+                          const std::string& window) {
+  std::vector<SeriesSpec> specs;
+  for (std::size_t i = 0; i < plan.panels.size(); ++i) {
+    const std::string& c = plan.panels[i];
+    specs.push_back({"act." + c, c + " (" + ChannelUnit(c) + ")", false, "",
+                     plan.commanded[i] ? "act." + c + std::string(kCommandSuffix) : "",
+                     ActuatorPanelSetup(o, runs, plan, i)});
+  }
+  auto panels = SeriesPanels("actuators", specs, runs, {}, window, &plan.columns);
+  for (auto& p : panels) p.enhanced_label = false;  // channel names are user text (T1, surge_port, ...)
+  const bool commanded = std::find(plan.commanded.begin(), plan.commanded.end(), true) != plan.commanded.end();
+  return PanelGrid(FigureTitle(o, commanded ? "actuator channels (solid: applied, dashed: held command)"
+                                            : "actuator channels (applied)"),
+                   panels);
+}
+
+// ---------------------------------------------------------------- current figure
+
+const std::vector<std::string> kCurrentColumns = {"current.n", "current.e", "current.d"};
+// Derived columns of the current's data file: |v_c| and the horizontal direction it flows
+// towards (degrees from north, clockwise; NaN in still horizontal water).
+const std::vector<std::string> kCurrentDerived = {"current.speed", "current.direction"};
+
+bool HasCurrent(const sim::Log& log) {
+  return std::all_of(kCurrentColumns.begin(), kCurrentColumns.end(), [&](const auto& c) { return log.has(c); });
+}
+
+struct CurrentPlan {
+  bool compass = true;          // direction in [0, 360) (else (-180, 180]: fewer wraps)
+  std::vector<sim::Log> data;   // per run: t, current.*, derived, thinned; no rows: not drawn
+  Available columns;            // per run: the columns of its data file
+};
+
+// Drawn when some run's current is non-zero somewhere: a figure of zeros (still water, the
+// default) would only repeat the scenario.
+bool CurrentShown(const std::vector<Run>& runs) {
+  for (const auto& r : runs) {
+    if (!HasCurrent(*r.log)) continue;
+    for (const auto& c : kCurrentColumns) {
+      for (double v : r.log->column(c)) {
+        if (v != 0.0) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Wraps of a direction series in degrees from a cut: consecutive finite values more than 180
+// apart.
+std::size_t Wraps(const std::vector<double>& deg) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < deg.size(); ++i) {
+    if (std::isfinite(deg[i - 1]) && std::isfinite(deg[i]) && std::abs(deg[i] - deg[i - 1]) > 180.0) ++n;
+  }
+  return n;
+}
+
+CurrentPlan PlanCurrent(const std::vector<Run>& runs, std::size_t max_points) {
+  CurrentPlan plan;
+  std::vector<std::vector<double>> signed_deg(runs.size()), compass_deg(runs.size());
+  std::size_t wraps_signed = 0, wraps_compass = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const sim::Log& log = *runs[k].log;
+    if (!HasCurrent(log)) continue;
+    const auto& n = log.column("current.n");
+    const auto& e = log.column("current.e");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const double h = std::hypot(n[i], e[i]);
+      const double d = h > 0.0 ? std::atan2(e[i], n[i]) * 180.0 / std::numbers::pi
+                               : std::numeric_limits<double>::quiet_NaN();
+      signed_deg[k].push_back(d);
+      compass_deg[k].push_back(d < 0.0 ? d + 360.0 : d);
+    }
+    wraps_signed += Wraps(signed_deg[k]);
+    wraps_compass += Wraps(compass_deg[k]);
+  }
+  plan.compass = wraps_compass <= wraps_signed;
+  std::vector<std::string> cols = kCurrentColumns;
+  cols.insert(cols.end(), kCurrentDerived.begin(), kCurrentDerived.end());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const sim::Log& log = *runs[k].log;
+    if (!HasCurrent(log)) {
+      plan.data.emplace_back();
+      plan.columns.emplace_back();
+      continue;
+    }
+    const auto& n = log.column("current.n");
+    const auto& e = log.column("current.e");
+    const auto& d = log.column("current.d");
+    std::vector<double> speed(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) speed[i] = std::hypot(n[i], e[i], d[i]);
+    const sim::Log derived = sim::Log::FromColumns(
+        {"t", cols[0], cols[1], cols[2], cols[3], cols[4]},
+        {log.column("t"), n, e, d, std::move(speed), std::move(plan.compass ? compass_deg[k] : signed_deg[k])});
+    plan.data.push_back(ThinEnvelope(derived, cols, max_points));
+    plan.columns.push_back(cols);
+  }
+  return plan;
+}
+
+std::string CurrentBody(const PlotOptions& o, const std::vector<Run>& runs, const CurrentPlan& plan,
+                        const std::string& window) {
+  // A component that is zero in every run (the vertical one, usually) is left out, as a DOF on
+  // control_inputs; so is the direction when the horizontal current is zero throughout.
+  const auto drawn = [&](const std::string& column, bool finite) {
+    for (const auto& d : plan.data) {
+      if (d.rows() == 0) continue;
+      for (double v : d.column(column)) {
+        if (finite ? std::isfinite(v) : v != 0.0) return true;
+      }
+    }
+    return false;
+  };
+  // Components and speed include zero, so a constant current reads as its size.
+  const std::string zero = "  set yrange [*<0:0<*]\n";
+  const std::vector<SeriesSpec> components = {{"current.n", "north v_{c,n} (m/s)", false, "", "", zero},
+                                              {"current.e", "east v_{c,e} (m/s)", false, "", "", zero},
+                                              {"current.d", "down v_{c,d} (m/s)", false, "", "", zero}};
+  std::vector<SeriesSpec> left, right;
+  for (const auto& c : components) {
+    if (drawn(c.column, false)) left.push_back(c);
+  }
+  right.push_back({"current.speed", "speed |v_c| (m/s)", false, "", "", "  set yrange [0:*]\n"});
+  if (drawn("current.direction", true)) {
+    right.push_back({"current.direction", "flows towards (°)", false, "", "",
+                     plan.compass ? "  set yrange [0:360]\n  set ytics (\"0 N\" 0, \"90 E\" 90, \"180 S\" 180, "
+                                    "\"270 W\" 270, \"360 N\" 360)\n"
+                                  : "  set yrange [-180:180]\n  set ytics (\"-180 S\" -180, \"-90 W\" -90, \"0 N\" 0, "
+                                    "\"90 E\" 90, \"180 S\" 180)\n"});
+  }
+  // Row-major grid of two columns: the NED components left, speed and direction right.
+  std::vector<SeriesSpec> specs;
+  for (std::size_t i = 0; i < std::max(left.size(), right.size()); ++i) {
+    if (i < left.size()) specs.push_back(left[i]);
+    if (i < right.size()) specs.push_back(right[i]);
+  }
+  return PanelGrid(FigureTitle(o, "water current (NED)"), SeriesPanels("current", specs, runs, {}, window, &plan.columns));
 }
 
 std::vector<std::string> SeriesColumns(Figure f) {
@@ -601,13 +881,16 @@ std::string_view ToString(Figure f) {
     case Figure::kAttitudeErrors: return "attitude_errors";
     case Figure::kControlInputs: return "control_inputs";
     case Figure::kVelocities: return "velocities";
+    case Figure::kActuators: return "actuators";
+    case Figure::kCurrent: return "current";
   }
   return "unknown";
 }
 
 std::vector<Figure> AllFigures() {
-  return {Figure::kPath3d,         Figure::kPathXy,        Figure::kPathXz,    Figure::kPositionErrors,
-          Figure::kAttitudeErrors, Figure::kControlInputs, Figure::kVelocities};
+  return {Figure::kPath3d,         Figure::kPathXy,        Figure::kPathXz,     Figure::kPositionErrors,
+          Figure::kAttitudeErrors, Figure::kControlInputs, Figure::kVelocities, Figure::kActuators,
+          Figure::kCurrent};
 }
 
 Figure ParseFigure(std::string_view name) {
@@ -701,6 +984,18 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
   const std::vector<Run> runs = CheckRuns(series);
   std::set<Figure> figs(options.figures.begin(), options.figures.end());
   if (figs.empty()) return {};
+  // Figures drawn only where their data exists; otherwise skipped, not an error.
+  ActuatorPlan actuators;
+  if (figs.contains(Figure::kActuators)) {
+    actuators = PlanActuators(runs);
+    if (actuators.panels.empty()) figs.erase(Figure::kActuators);
+  }
+  CurrentPlan current;
+  if (figs.contains(Figure::kCurrent)) {
+    if (CurrentShown(runs)) current = PlanCurrent(runs, options.max_points);
+    else figs.erase(Figure::kCurrent);
+  }
+  if (figs.empty()) return {};
 
   // Columns each run's data files need; checked before anything is written.
   bool need_path = false;
@@ -718,7 +1013,8 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
   }
 
   MakeDirs(dir);
-  for (const auto& r : runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Run& r = runs[k];
     if (need_path) {
       std::vector<std::string> names = {"t"};
       names.insert(names.end(), kPathColumns.begin(), kPathColumns.end());
@@ -734,6 +1030,13 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
       if (cols.empty()) continue;
       WriteLogDataFile(dir / "plotdata" / (r.base + "_" + std::string(ToString(f)) + ".dat"),
                        ThinEnvelope(*r.log, cols, options.max_points));
+    }
+    if (figs.contains(Figure::kActuators) && !actuators.columns[k].empty()) {
+      WriteLogDataFile(dir / "plotdata" / (r.base + "_actuators.dat"),
+                       ThinEnvelope(*r.log, actuators.columns[k], options.max_points));
+    }
+    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) {
+      WriteLogDataFile(dir / "plotdata" / (r.base + "_current.dat"), current.data[k]);
     }
   }
 
@@ -803,6 +1106,18 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs, window), &images);
         break;
       }
+      case Figure::kActuators:
+        Render(options, dir, base,
+               "actuator channels act.*: applied (solid) and held command act.*.cmd (dashed, where logged); y range "
+               "from the values and the channel limits (red dotted)",
+               ActuatorsBody(options, runs, actuators, window), &images);
+        break;
+      case Figure::kCurrent:
+        Render(options, dir, base,
+               "water current v_c in NED, its speed and the horizontal direction it flows towards (degrees from "
+               "north, clockwise)",
+               CurrentBody(options, runs, current, window), &images);
+        break;
     }
   }
   return images;

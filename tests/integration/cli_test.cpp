@@ -778,8 +778,13 @@ TEST_F(CliTest, RunWritesLogMetricsAndResolvedScenario) {
 
 TEST_F(CliTest, RunWritesPlots) {
   if (!output::GnuplotAvailable()) GTEST_SKIP() << "gnuplot with pngcairo and svg is not available";
-  const fs::path f = Write(kBase);
-  const CliResult r = RunCli({"run", f.string(), "--out", Out().string(), "-q"});
+  // Still water: every figure but `current` (the BlueROV2's thrusters give `actuators`).
+  CliResult r = RunCli({"run", Write(kBase).string(), "--out", Out().string(), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_TRUE(fs::exists(Out() / "plots" / "actuators.png"));
+  EXPECT_FALSE(fs::exists(Out() / "plots" / "current.png")) << "a zero current is not drawn";
+  // With a current: every figure.
+  r = RunCli({"run", Write(kBase + kRandomCurrent).string(), "--out", Out().string(), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
   for (const auto fig : output::AllFigures()) {
     const std::string name(output::ToString(fig));

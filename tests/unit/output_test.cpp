@@ -471,6 +471,45 @@ sim::Log SyntheticRun(std::size_t n, double err0, double ref_shift) {
   return sim::Log::FromColumns(std::move(names), std::move(cols));
 }
 
+// `log` with columns appended.
+sim::Log WithColumns(const sim::Log& log, const std::vector<std::pair<std::string, std::vector<double>>>& extra) {
+  std::vector<std::string> names = log.names();
+  std::vector<std::vector<double>> cols;
+  for (int c = 0; c < log.num_columns(); ++c) cols.push_back(log.column(c));
+  for (const auto& [name, values] : extra) {
+    names.push_back(name);
+    cols.push_back(values);
+  }
+  return sim::Log::FromColumns(std::move(names), std::move(cols));
+}
+
+// Thruster channels as the simulator logs them: act.<name> (applied thrust, N) and, with a
+// reversal gate, act.<name>.cmd (held command); `T1` saturates at +-30 N, its command does not.
+sim::Log WithThrusters(const sim::Log& log, bool commands) {
+  const auto& t = log.column("t");
+  std::vector<double> f1(t.size()), f2(t.size()), c1(t.size()), c2(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    c1[i] = 45.0 * std::cos(0.5 * t[i]);
+    f1[i] = std::clamp(c1[i], -30.0, 30.0);
+    c2[i] = std::clamp(-12.0 * std::sin(0.3 * t[i]), -10.0, 10.0);
+    f2[i] = std::abs(c2[i]) < 5.0 ? 0.0 : c2[i];  // reversal stiction
+  }
+  std::vector<std::pair<std::string, std::vector<double>>> extra = {{"act.T1", f1}, {"act.surge_port", f2}};
+  if (commands) {
+    extra.emplace_back("act.T1.cmd", c1);
+    extra.emplace_back("act.surge_port.cmd", c2);
+  }
+  return WithColumns(log, extra);
+}
+
+// current.n, .e, .d = north + a sinusoid east, constant down.
+sim::Log WithCurrent(const sim::Log& log, double north, double east_amplitude, double down) {
+  const auto& t = log.column("t");
+  std::vector<double> n(t.size(), north), e(t.size()), d(t.size(), down);
+  for (std::size_t i = 0; i < t.size(); ++i) e[i] = east_amplitude * std::sin(t[i]);
+  return WithColumns(log, {{"current.n", n}, {"current.e", e}, {"current.d", d}});
+}
+
 constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
 
 void ExpectImages(const fs::path& dir, const std::string& base) {
@@ -490,8 +529,8 @@ std::size_t DataRows(const fs::path& file) {
 TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
   if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
   TempDir dir;
-  const sim::Log a = SyntheticRun(3001, 1.0, 0.0);
-  const sim::Log b = SyntheticRun(3001, 2.0, 0.0);
+  const sim::Log a = WithCurrent(WithThrusters(SyntheticRun(3001, 1.0, 0.0), true), 0.14, 0.0, 0.0);
+  const sim::Log b = WithCurrent(WithThrusters(SyntheticRun(3001, 2.0, 0.0), true), 0.14, 0.0, 0.0);
   PlotOptions opt;
   opt.title = "helix_test";
   opt.max_points = 1000;  // below the log length: the plot data is thinned
@@ -500,7 +539,8 @@ TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
   for (Figure f : AllFigures()) ExpectImages(dir.path(), std::string(ToString(f)));
   for (const auto& img : images) EXPECT_TRUE(fs::exists(img)) << img;
   // Plot data is thinned to the bound, the log is not.
-  for (const char* file : {"run1_path.dat", "run2_path.dat", "run1_control_inputs.dat", "run2_velocities.dat"}) {
+  for (const char* file : {"run1_path.dat", "run2_path.dat", "run1_control_inputs.dat", "run2_velocities.dat",
+                           "run1_actuators.dat", "run2_current.dat"}) {
     const std::size_t rows = DataRows(dir.path() / "plotdata" / file);
     EXPECT_LE(rows, opt.max_points) << file;
     EXPECT_GE(rows, opt.max_points / 2) << file;
@@ -552,6 +592,111 @@ TEST(OutputPlots, ControlInputsScaleToTheAppliedForceAndShowLimitsAndTheMetricWi
   const std::string errors = ReadFile(dir.path() / "position_errors.gp");
   EXPECT_EQ(Count(errors, "set arrow from first 10, graph 0"), 4u);
   EXPECT_FALSE(Contains(errors, "set yrange")) << "only the control inputs are rescaled";
+}
+
+TEST(OutputPlots, ActuatorsFigureHasAPanelPerChannelWithItsCommandAndLimits) {
+  // Issue 14 item 14: one panel per thruster; the held command (act.<name>.cmd) dashed on its
+  // thruster's panel; the range spans the applied thrust, the commands cut off at the limits and
+  // the limits (drawn); a run without actuator channels is left out; names are not enhanced text.
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+  TempDir dir;
+  const sim::Log a = WithThrusters(SyntheticRun(3001, 1.0, 0.0), true);
+  const sim::Log b = WithThrusters(SyntheticRun(3001, 2.0, 0.0), false);
+  const sim::Log c = SyntheticRun(3001, 1.5, 0.0);  // no act.* columns
+  PlotOptions opt;
+  opt.figures = {Figure::kActuators};
+  opt.channel_limits = {{"T1", -30.0, 30.0}, {"unknown", -1.0, 1.0}};
+  opt.window_from = 10.0;
+  opt.max_points = 1000;
+  const auto images = WritePlots({{"gate", &a}, {"ideal", &b}, {"none", &c}}, dir.path(), opt);
+  ASSERT_EQ(images.size(), 2u);
+  ExpectImages(dir.path(), "actuators");
+  const std::string script = ReadFile(dir.path() / "actuators.gp");
+  EXPECT_TRUE(Contains(script, "set ylabel 'T1 (N)' noenhanced")) << script;
+  EXPECT_TRUE(Contains(script, "set ylabel 'surge_port (N)' noenhanced")) << script;
+  EXPECT_EQ(Count(script, "# panel "), 2u) << "the .cmd channels share their thruster's panel";
+  // T1: applied within +-30 (the limits), commands up to 45 cut off: [-30 - 4.8, 30 + 4.8].
+  EXPECT_TRUE(Contains(script, "set yrange [-34.8:34.8]")) << script;
+  EXPECT_EQ(Count(script, "first 30 to graph 1, first 30 nohead"), 1u) << "only T1 has limits";
+  // surge_port has no limits: applied and command span [-10, 10].
+  EXPECT_TRUE(Contains(script, "set yrange [-11.6:11.6]")) << script;
+  EXPECT_EQ(Count(script, "using 't':'act.T1.cmd' with lines lt 1"), 1u);
+  EXPECT_EQ(Count(script, "'act.T1.cmd'"), 1u) << "run 'ideal' logs no commands";
+  EXPECT_EQ(Count(script, "using 't':'act.T1' with lines lt 2"), 1u);
+  EXPECT_TRUE(Contains(script, "title 'gate applied' noenhanced"));
+  EXPECT_TRUE(Contains(script, "title 'gate commanded' noenhanced"));
+  EXPECT_TRUE(Contains(script, "title 'ideal applied' noenhanced"));
+  EXPECT_FALSE(Contains(script, "run3_actuators")) << "run 'none' has no channels";
+  EXPECT_FALSE(fs::exists(dir.path() / "plotdata" / "run3_actuators.dat"));
+  EXPECT_LE(DataRows(dir.path() / "plotdata" / "run1_actuators.dat"), opt.max_points);
+  EXPECT_EQ(Count(script, "set arrow from first 10, graph 0 to first 10, graph 1"), 2u) << "window, 2 panels";
+  EXPECT_TRUE(Contains(script, "lw 3")) << "three runs: the first widest";
+  EXPECT_TRUE(Contains(ReadFile(dir.path() / "actuators.gp"), "held command"));
+}
+
+TEST(OutputPlots, ActuatorsFigureIsSkippedWithoutOwnChannels) {
+  // No act.* columns, or only the generalized-force actuation's copies of tau.*: no figure, no
+  // error, even when selected alone.
+  TempDir dir;
+  const sim::Log none = SyntheticRun(200, 1.0, 0.0);
+  const sim::Log copies = WithColumns(none, {{"act.X", none.column("tau.X")}, {"act.N", none.column("tau.N")}});
+  PlotOptions opt;
+  opt.figures = {Figure::kActuators};
+  EXPECT_TRUE(WritePlots({{"a", &none}, {"b", &copies}}, dir.path(), opt).empty());
+  EXPECT_FALSE(fs::exists(dir.path() / "actuators.gp"));
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+  // A channel named after a DOF that is not a copy of tau.* is drawn, in N m for a moment.
+  auto other = none.column("tau.N");
+  other[10] += 1.0;
+  const sim::Log own = WithColumns(none, {{"act.N", other}});
+  EXPECT_EQ(WritePlots({{"own", &own}}, dir.path(), opt).size(), 2u);
+  EXPECT_TRUE(Contains(ReadFile(dir.path() / "actuators.gp"), "set ylabel 'N (N m)' noenhanced"));
+  opt.channel_limits = {{"T1", 1.0, -1.0}};
+  EXPECT_TRUE(Contains(ErrorOf([&] { WritePlots({{"own", &own}}, dir.path(), opt); }), "'T1' are inverted"));
+}
+
+TEST(OutputPlots, CurrentFigureOnlyForANonZeroCurrent) {
+  TempDir dir;
+  const sim::Log still = WithCurrent(SyntheticRun(500, 1.0, 0.0), 0.0, 0.0, 0.0);
+  PlotOptions opt;
+  opt.figures = {Figure::kCurrent};
+  EXPECT_TRUE(WritePlots({{"still", &still}}, dir.path(), opt).empty());
+  EXPECT_FALSE(fs::exists(dir.path() / "current.gp"));
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+
+  // A constant north-east current: compass directions (45 deg), speed 0.2 m/s.
+  const sim::Log ne = WithColumns(SyntheticRun(500, 1.0, 0.0),
+                                  {{"current.n", std::vector<double>(500, 0.12)},
+                                   {"current.e", std::vector<double>(500, 0.12)},
+                                   {"current.d", std::vector<double>(500, 0.0)}});
+  const sim::Log none = SyntheticRun(500, 1.0, 0.0);  // no current columns: left out
+  opt.window_from = 2.0;
+  const auto images = WritePlots({{"still", &still}, {"ne", &ne}, {"none", &none}}, dir.path(), opt);
+  ASSERT_EQ(images.size(), 2u);
+  ExpectImages(dir.path(), "current");
+  std::string script = ReadFile(dir.path() / "current.gp");
+  EXPECT_TRUE(Contains(script, "set yrange [0:360]")) << script;
+  EXPECT_TRUE(Contains(script, "\"90 E\" 90")) << script;
+  EXPECT_EQ(Count(script, "set yrange [*<0:0<*]"), 2u) << "the components include zero";
+  EXPECT_FALSE(Contains(script, "'current.d'")) << "zero in every run: left out";
+  EXPECT_TRUE(Contains(script, "title 'still' noenhanced"));
+  EXPECT_TRUE(Contains(script, "title 'ne' noenhanced"));
+  EXPECT_FALSE(Contains(script, "run3_current"));
+  EXPECT_FALSE(fs::exists(dir.path() / "plotdata" / "run3_current.dat"));
+  EXPECT_EQ(Count(script, "set arrow from first 2, graph 0"), 4u) << "north, speed, east, direction";
+  const std::string data = ReadFile(dir.path() / "plotdata" / "run2_current.dat");
+  EXPECT_TRUE(Contains(data, "\"current.speed\" \"current.direction\"")) << data.substr(0, 200);
+  EXPECT_TRUE(Contains(data, " 0.1697056275 45\n")) << data.substr(0, 200);
+  // Still water has no direction: a gap.
+  EXPECT_TRUE(Contains(ReadFile(dir.path() / "plotdata" / "run1_current.dat"), " 0 NaN\n"));
+
+  // A current that swings about north would wrap at 0/360: directions in (-180, 180] instead.
+  const sim::Log swing = WithCurrent(SyntheticRun(1000, 1.0, 0.0), 0.2, 0.05, 0.01);
+  WritePlots({{"swing", &swing}}, dir.path(), opt);
+  script = ReadFile(dir.path() / "current.gp");
+  EXPECT_TRUE(Contains(script, "set yrange [-180:180]")) << script;
+  EXPECT_TRUE(Contains(script, "\"-90 W\" -90")) << script;
+  EXPECT_TRUE(Contains(script, "using 't':'current.d'")) << "a vertical current is drawn";
 }
 
 TEST(OutputPlots, DifferentReferencesAreEachDrawn) {

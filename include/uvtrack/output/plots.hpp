@@ -49,6 +49,13 @@ enum class Figure {
   kAttitudeErrors,  ///< attitude_errors: err.phi, err.theta, err.psi (deg) vs t
   kControlInputs,   ///< control_inputs: tau.* applied (solid) and tau_cmd.* commanded (dashed)
   kVelocities,      ///< velocities: u..r vs ref.u..ref.r
+  /// actuators: one panel per actuator channel act.<name> (e.g. each thruster's thrust), with its
+  /// held command act.<name>.cmd dashed; only when a run logs channels that are not merely a copy
+  /// of tau.* (the generalized-force actuation's channels are), else skipped without error
+  kActuators,
+  /// current: current.n, .e, .d, the speed and the horizontal direction vs t; only when the
+  /// current is non-zero somewhere in some run, else skipped without error
+  kCurrent,
 };
 
 /// File basename of a figure, e.g. "position_errors".
@@ -57,6 +64,13 @@ std::string_view ToString(Figure f);
 Figure ParseFigure(std::string_view name);
 /// All figures, in the order above.
 std::vector<Figure> AllFigures();
+
+/// Limits of one actuator channel (PlotOptions::channel_limits), e.g. a thruster's thrust box.
+struct ChannelLimits {
+  std::string channel;  ///< channel name as in Actuation::channel_names(), without "act."
+  double min = -std::numeric_limits<double>::infinity();  ///< N (thrust) or N, N m (force); -inf: none
+  double max = std::numeric_limits<double>::infinity();   ///< +inf: none
+};
 
 struct PlotOptions {
   std::string title;                       ///< prefix of every figure's title (e.g. scenario name)
@@ -70,6 +84,10 @@ struct PlotOptions {
   /// Actuation limits on the generalized force (N, N m): finite entries are drawn on the
   /// control-input panels, which are scaled to the applied force and these limits.
   std::array<double, 6> tau_min = Unlimited(-1.0), tau_max = Unlimited(1.0);
+  /// Limits of the actuator channels (ActuationConstraints::u_min/u_max of the first num_inputs()
+  /// channels): finite ones are drawn on the actuators figure, whose panels are scaled to the
+  /// applied values and these limits. Channels not listed have none (the default: none at all).
+  std::vector<ChannelLimits> channel_limits;
   /// The metric window (s): finite ends inside the run are drawn as vertical lines on the
   /// time-series figures.
   double window_from = -std::numeric_limits<double>::infinity();
@@ -89,6 +107,8 @@ bool GnuplotAvailable(const std::string& gnuplot = "gnuplot");
 /// files written. Throws uvtrack::Error when a run has no log, an empty log or lacks a column a
 /// selected figure needs, on bad options, on I/O errors, and when gnuplot fails (with its output).
 /// control_inputs shows only DOFs whose applied or commanded force is non-zero in some run.
+/// actuators and current are written only where their data exists (see Figure); a run that lacks
+/// their columns is left out of them, never an error.
 std::vector<std::filesystem::path> WritePlots(const std::vector<PlotSeries>& runs, const std::filesystem::path& dir,
                                               const PlotOptions& options);
 
