@@ -91,6 +91,12 @@ void MaybePlot(const Scenario& s, const std::vector<output::PlotSeries>& series,
     po.tau_min[static_cast<std::size_t>(i)] = lo[i];
     po.tau_max[static_cast<std::size_t>(i)] = hi[i];
   }
+  // The actuators figure: each input channel's box (u_min, u_max of the constraint export).
+  const auto& act = s.plant().actuation();
+  const auto& c = act.constraints();
+  for (int i = 0; i < c.num_inputs(); ++i) {
+    po.channel_limits.push_back({act.channel_names()[static_cast<std::size_t>(i)], c.u_min[i], c.u_max[i]});
+  }
   const MetricWindow w = s.metric_window();
   if (w.t_from) po.window_from = *w.t_from;
   if (w.t_to) po.window_to = *w.t_to;
