@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "scenario/archive.hpp"
 #include "scenario/factories.hpp"
@@ -395,6 +397,25 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
   };
   check_angles(s.initial_state.rpy, "initial_state.attitude");
   if (s.reference.attitude == reference::AttitudeMode::kFixed) check_angles(s.reference.fixed_attitude, "reference.fixed_attitude");
+  // Trajectories that define the attitude (straight_line's optional and constant's attitude).
+  const auto check_trajectory = [&](const reference::TrajectorySpec& spec, const std::string& key) {
+    std::visit(
+        [&](const auto& p) {
+          if constexpr (requires { p.attitude; }) {
+            using A = std::decay_t<decltype(p.attitude)>;
+            if constexpr (std::is_same_v<A, Vector3>) {
+              check_angles(p.attitude, key + ".attitude");
+            } else if constexpr (std::is_same_v<A, std::optional<Vector3>>) {
+              if (p.attitude) check_angles(*p.attitude, key + ".attitude");
+            }
+          }
+        },
+        spec);
+  };
+  if (s.reference.trajectory) check_trajectory(*s.reference.trajectory, "reference.trajectory");
+  for (std::size_t k = 0; k < s.reference.stages.size(); ++k) {
+    check_trajectory(s.reference.stages[k].trajectory, "reference.stages[" + std::to_string(k) + "].trajectory");
+  }
 
   CheckControllerNames(s.controllers, map);
   control::ControllerBuildContext bctx;

@@ -917,6 +917,13 @@ TEST_F(CliTest, AnAngleAboveTwoPiIsWarnedAboutWithItsLocation) {
   EXPECT_TRUE(Contains(v.err, f.filename().string() + ":")) << "names the file\n" << v.Describe();
   const CliResult ok = RunCli({"validate", Write(kBase + "initial_state: {attitude: [0, 0, 3]}\n", "ok.yaml").string(), "-q"});
   EXPECT_FALSE(Contains(ok.err, "warning")) << ok.Describe();
+  // A trajectory that defines the attitude (constant, straight_line) is checked the same way.
+  const fs::path g = Write(Edit(kBase, {{"    type: helix\n    centre: [0, 0, 1]\n    radius: 2.0\n    omega: 0.1\n",
+                                         "    type: constant\n    position: [0, 0, 1]\n    attitude: [0, 0, -12]\n"}}),
+                           "traj.yaml");
+  const CliResult t = RunCli({"validate", g.string(), "-q"});
+  ASSERT_EQ(t.exit_code, 0) << t.Describe();
+  EXPECT_TRUE(Contains(t.err, "reference.trajectory.attitude: yaw = -12 rad is more than 2 pi")) << t.Describe();
 }
 
 TEST_F(CliTest, ListVehiclesListsEveryShippedVehicle) {
