@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "tune_command.hpp"
 #include "uvtrack/actuation/actuation.hpp"
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
@@ -329,6 +330,28 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--no-plots", no_plots, "do not write figures");
   reproduce->add_flag("--fail-on-check", fail_on_check, "exit with code 4 when a check fails");
   reproduce->add_flag("-q,--quiet", quiet, "no progress on stderr");
+  uvtrack::cli::TuneCommand tc;
+  std::string tune_method = "slsqp";
+  CLI::App* tune = app.add_subcommand("tune", "choose numeric scenario fields (gains) that minimise a metric objective (NLopt)");
+  tune->add_option("scenario", tc.scenario_file, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  tune->add_option("--out", tc.out_dir, "output folder (replaced when tuning completes)")->required();
+  tune->add_option("--params", tc.params_text,
+                   "fields and bounds: path=lower:upper,... (a path may select a vector, e.g. controllers[0].kp=0:200)")
+      ->required();
+  tune->add_option("--controller", tc.controller_name, "controller whose runs are scored (default: the first)");
+  tune->add_option("--method", tune_method, "slsqp (finite-difference gradients), cobyla or bobyqa")
+      ->check(CLI::IsMember({"slsqp", "cobyla", "bobyqa"}));
+  tune->add_option("--objective", tc.objective_text, "weighted metrics, e.g. pos_rmse=1,effort=1e-6 (default pos_rmse=1)");
+  tune->add_option("--seeds", tc.options.seeds, "realisations averaged per evaluation (run seeds seed .. seed+N-1)")
+      ->check(CLI::Range(1, 10000));
+  tune->add_option("--max-iterations", tc.options.minimize.max_iterations, "optimiser iterations (default 50)")
+      ->check(CLI::Range(1, 100000));
+  tune->add_option("--threads", tc.options.threads, "worker threads (default: all cores)");
+  tune->add_option("--fd-step", tc.options.minimize.fd_step,
+                   "finite-difference step as a fraction of each bound range (default 1e-4)");
+  tune->add_option("--set", tc.sets, "override before validation: dotted.key=value (repeatable)");
+  tune->add_flag("--no-plots", no_plots, "do not write the history figure");
+  tune->add_flag("-q,--quiet", quiet, "no progress on stderr");
   CLI::App* identify = app.add_subcommand(
       "identify", "cross-validate identified models: replay the estimates an adaptive run logged against a recorded run");
   identify->add_option("--estimates", estimates_csv, "log.csv of the adaptive run (columns tel.theta.*)")
@@ -375,6 +398,10 @@ int main(int argc, char** argv) {
       return Identify(estimates_csv, recorded_csv, id_times, id_model, linear_hold, out_dir);
     }
     if (*reproduce) return Reproduce(study_name, out_dir, list_studies, no_plots, quiet, fail_on_check);
+    if (*tune) {
+      tc.options.minimize.method = uvtrack::tune::ParseMethod(tune_method);
+      return uvtrack::cli::RunTuneCommand(tc, quiet, !no_plots);
+    }
 
     const scenario::Scenario s = scenario::Scenario::Load(scenario_file, sets);
     for (const auto& w : s.warnings()) std::cerr << "warning: " << w << "\n";

@@ -1198,7 +1198,7 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
     ref_curves("", &curves);
     body = "  reset\n  set grid\n  set key top right opaque box samplen 3 font ',9'\n  set offsets 0, 0, graph 0.05, graph 0.05\n";
     body += "  set title " + Gp(title) + " noenhanced\n";
-    body += "  set xlabel 't (s)'\n  set ylabel " + Gp(plot.y_label) + " noenhanced\n";
+    body += "  set xlabel " + Gp(plot.x_label) + " noenhanced\n  set ylabel " + Gp(plot.y_label) + " noenhanced\n";
     body += PlotCommand("plot", curves);
   }
   std::vector<fs::path> images;

@@ -1151,6 +1151,59 @@ TEST_F(CliTest, ALogThatCannotFitOnTheDiskIsRefusedAtTheStart) {
 }
 
 
+
+// `uvtrack tune` (issue 10): a short tuning writes the tuned scenario (which loads and runs as is
+// and reproduces the reported objective), the history, tune.json and tune.md; bad input exits 2
+// with nothing written.
+TEST_F(CliTest, TuneWritesATunedScenarioThatRunsAsIs) {
+  const std::string scenario = (SourceDir() / "scenarios" / "default.yaml").string();
+  const CliResult r = RunCli({"tune", scenario, "--set", "simulation.duration=80", "--params",
+                              "controllers[0].kp[0]=1:200,controllers[0].kd[0]=1:300", "--max-iterations", "5",
+                              "--out", Out().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "iteration 1: objective ")) << "progress on stderr\n" << r.Describe();
+  for (const char* f : {"tuned_scenario.yaml", "history.csv", "tune.json", "tune.md", "history.png", "history.svg"}) {
+    EXPECT_TRUE(fs::exists(Out() / f)) << f;
+  }
+  const std::string j = ReadFile(Out() / "tune.json");
+  const auto at = j.find("\"objective_tuned\": ");
+  ASSERT_NE(at, std::string::npos) << j;
+  const double tuned = std::stod(j.substr(at + 19));
+  // The tuned scenario runs as is; its pos_rmse (the default objective, one realisation) is the
+  // reported tuned objective.
+  const fs::path run_out = Out().parent_path() / "tuned_run";
+  const CliResult run = RunCli({"run", (Out() / "tuned_scenario.yaml").string(), "--out", run_out.string(), "--no-plots", "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.Describe();
+  const std::string m = ReadFile(run_out / "metrics.json");
+  const auto pr = m.find("\"value\": ", m.find("\"pos_rmse\": {"));
+  ASSERT_NE(pr, std::string::npos) << m;
+  EXPECT_NEAR(std::stod(m.substr(pr + 9)), tuned, 1e-9 * tuned);
+  EXPECT_TRUE(Contains(ReadFile(Out() / "history.csv"), "iteration,evaluations,objective,best,\"controllers[0].kp[0]\""));
+}
+
+TEST_F(CliTest, TuneRefusesBadInputWritingNothing) {
+  const std::string scenario = (SourceDir() / "scenarios" / "default.yaml").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--params", "controllers[0].kp[0]=5:1"}, "must be less than the upper bound"},
+      {{"--params", "controllers[0].kp[0]"}, "give the bounds as"},
+      {{"--params", "controllers[0].kq=1:5"}, "no numeric field of this name"},
+      {{"--params", "controllers[0].type=1:5"}, "no numeric field of this name"},
+      {{"--params", "controllers[0].kp[0]=70:90"}, "outside the bounds"},
+      {{"--params", "controllers[0].kp[0]=1:100", "--objective", "pos_rmsx=1"}, "unknown metric 'pos_rmsx'"},
+      {{"--params", "controllers[0].kp[0]=1:100", "--controller", "nope"}, "no such controller"},
+      {{"--params", "controllers[0].kp[0]=1:100", "--set", "simulation.max_speed=0.001"},
+       "needs a starting point that reaches the end"},
+  };
+  for (const auto& [extra, needle] : cases) {
+    std::vector<std::string> args = {"tune", scenario, "--out", Out().string(), "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 2) << r.Describe();
+    EXPECT_TRUE(Contains(r.err, needle)) << needle << "\n" << r.Describe();
+    EXPECT_FALSE(fs::exists(Out())) << r.Describe();
+  }
+}
+
 }  // namespace
 
 }  // namespace uvtrack

@@ -127,6 +127,9 @@ struct TelemetryPlot {
   std::string y_label;               ///< y axis label with unit (single panel)
   bool panels = false;               ///< one panel per column (y label = column name) instead of one panel
   std::vector<ReferenceLine> reference_lines;
+  /// Abscissa label of the single-panel form; the column `t` is the abscissa whatever it holds
+  /// (e.g. the evaluation count of a tuning history).
+  std::string x_label = "t (s)";
 };
 
 /// Writes <name>.gp, the images and plotdata/run<k>_<name>.dat; returns the image files.
