@@ -12,6 +12,7 @@
 //   BM_DefaultScenarioStreaming          the pid run of BM_DefaultScenarioRun with the log streamed
 //                                        (Simulator::RunStreaming) to a sink that drops the rows
 //   BM_DefaultScenarioRunAndWrite/mode   the pid run with log.csv and metrics written (below)
+//   BM_TuneDefaultPid/threads            `uvtrack tune` of the pid's 9 position gains (below)
 //
 // Counters: `ns_per_step` = CPU time of the run / plant steps (each step = reference + controller
 // when due + 4 RK4 derivative evaluations + log row when due), `steps` = plant steps per run.
@@ -29,6 +30,7 @@
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/scenario/runner.hpp"
 #include "uvtrack/scenario/scenario.hpp"
+#include "uvtrack/tune/tuner.hpp"
 
 #ifndef UVTRACK_SOURCE_DIR
 #error "UVTRACK_SOURCE_DIR must point at the uvtrack source tree (set by benchmarks/CMakeLists.txt)"
@@ -126,6 +128,33 @@ void BM_DefaultScenarioRunAndWrite(benchmark::State& state) {
   ReportPerStep(state, steps);
 }
 BENCHMARK(BM_DefaultScenarioRunAndWrite)->ArgName("mode")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// `uvtrack tune` of the default scenario's PID position gains (kp, ki, kd on x, y, z: 9
+// parameters), 100 s at 100 Hz control per evaluation, SLSQP with at most 50 iterations, on
+// `threads` worker threads. Wall time (UseRealTime): the parallel speed-up is the point.
+void BM_TuneDefaultPid(benchmark::State& state) {
+  const scenario::ScenarioSpec spec =
+      scenario::Scenario::Load(std::filesystem::path(UVTRACK_SOURCE_DIR) / "scenarios" / "default.yaml",
+                               {"simulation.duration=100", "simulation.control_period=0.01"})
+          .spec();
+  tune::TuneOptions o;
+  for (const char* g : {"kp", "ki", "kd"}) {
+    const double hi = std::string(g) == "ki" ? 30.0 : std::string(g) == "kp" ? 300.0 : 400.0;
+    for (int i = 0; i < 3; ++i) {
+      o.params.push_back({"controllers[0]." + std::string(g) + "[" + std::to_string(i) + "]", std::string(g) == "ki" ? 0.0 : 1.0, hi});
+    }
+  }
+  o.threads = static_cast<unsigned>(state.range(0));
+  o.minimize.max_iterations = 50;
+  int evaluations = 0;
+  for (auto _ : state) {
+    const tune::TuneResult r = tune::Tune(spec, o);
+    evaluations = r.run.evaluations;
+    benchmark::DoNotOptimize(r.x.data());
+  }
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_TuneDefaultPid)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 void BM_Pid6DofRun(benchmark::State& state) {
   const long log_every = state.range(0);

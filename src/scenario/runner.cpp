@@ -215,11 +215,12 @@ class RunOutputSink final : public sim::LogSink {
     if (error_) std::rethrow_exception(error_);
     if (!csv_) csv_ = std::make_unique<output::LogCsvWriter>(r.log, csv_path_);
     csv_->Close();
-    if (!metrics_ || metrics_->rows_seen() < 2) return {};
     try {
       if (metrics_error_) std::rethrow_exception(metrics_error_);
+      if (!metrics_ || metrics_->rows_seen() < 2) return {};
       return metrics_->Finish();
     } catch (const Error&) {
+      // A run that did not reach its end may stop before the metric window: no metrics then.
       if (r.status == sim::RunStatus::kReachedEnd) throw;
       return {};
     }

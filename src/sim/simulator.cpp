@@ -45,6 +45,7 @@ std::uint64_t AvailableMemoryBytes() {
 /// run starts, instead of dying with bad_alloc part-way (RunStreaming is not limited).
 void CheckLogFitsInMemory(std::size_t rows, int columns) {
   const double bytes = static_cast<double>(rows) * static_cast<double>(columns) * sizeof(double);
+  if (bytes < 256.0 * (1 << 20)) return;  // small logs (nearly every run) skip reading /proc
   const std::uint64_t available = AvailableMemoryBytes();
   if (available == 0 || bytes <= 0.8 * static_cast<double>(available)) return;
   throw Error("the run's log would need " + FormatNumber(bytes / (1 << 30), 3) + " GiB in memory (" +
