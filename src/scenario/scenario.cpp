@@ -570,9 +570,19 @@ std::vector<std::string> Scenario::EffectSummary() const {
   if (s.simulation.sensors.enabled) {
     const auto& sp = s.simulation.sensors;
     std::ostringstream os;
-    os << "sensors: on (attitude " << sp.attitude.rate << " Hz, angular rate " << sp.angular_rate.rate
-       << " Hz, linear velocity " << sp.linear_velocity.rate << " Hz, position " << sp.position.rate
-       << " Hz; seeded noise)";
+    auto group = [&os](const char* name, double rate, double latency) {
+      os << name << " " << rate << " Hz";
+      if (latency > 0.0) os << " (latency " << latency << " s)";
+    };
+    os << "sensors: on (";
+    group("attitude", sp.attitude.rate, sp.attitude.latency);
+    os << ", ";
+    group("angular rate", sp.angular_rate.rate, sp.angular_rate.latency);
+    os << ", ";
+    group("linear velocity", sp.linear_velocity.rate, sp.linear_velocity.latency);
+    os << ", ";
+    group("position", sp.position.rate, sp.position.latency);
+    os << "; seeded noise)";
     out.push_back(os.str());
   } else {
     out.push_back("sensors: off (controller sees the true state)");

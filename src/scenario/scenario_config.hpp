@@ -29,6 +29,7 @@ struct AttitudeSensorConfig {
     a->Visit("sigma_roll", &p.sigma_roll);
     a->Visit("sigma_pitch", &p.sigma_pitch);
     a->Visit("sigma_heading", &p.sigma_heading);
+    a->Visit("latency", &p.latency);
   }
 };
 
@@ -39,6 +40,7 @@ struct AngularRateSensorConfig {
   void Serialize(A* a) {
     a->Visit("rate", &p.rate);
     a->Visit("sigma", &p.sigma);
+    a->Visit("latency", &p.latency);
   }
 };
 
@@ -50,6 +52,7 @@ struct LinearVelocitySensorConfig {
     a->Visit("rate", &p.rate);
     a->Visit("relative_sigma", &p.relative_sigma);
     a->Visit("bias", &p.bias);
+    a->Visit("latency", &p.latency);
   }
 };
 
@@ -61,6 +64,7 @@ struct PositionSensorConfig {
     a->Visit("rate", &p.rate);
     a->Visit("sigma_horizontal", &p.sigma_horizontal);
     a->Visit("sigma_depth", &p.sigma_depth);
+    a->Visit("latency", &p.latency);
   }
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "test_utilities/alloc_counter.hpp"
 #include "test_utilities/simple_controllers.hpp"
 #include "uvtrack/actuation/generalized_force.hpp"
 #include "uvtrack/common/error.hpp"
@@ -127,7 +128,7 @@ TEST(Sensors, NoiseHasThePaperStandardDeviations) {
 }
 
 TEST(Sensors, SameSeedSameSamplesDifferentSeedDifferentSamples) {
-  const SensorSuite suite{SensorParams{true, {}, {}, {}, {0.0, 0.01, 0.01}}};
+  const SensorSuite suite{SensorParams{true, {}, {}, {}, {0.0, 0.01, 0.01, 0.0}}};
   auto run = [&](std::uint64_t seed) {
     auto s = suite.CreateState(seed);
     std::vector<double> out;
@@ -167,6 +168,81 @@ TEST(Sensors, BadParametersThrow) {
   p.position.sigma_depth = std::numeric_limits<double>::infinity();
   EXPECT_NE(msg(p).find("sensors.position.sigma_depth"), std::string::npos);
   EXPECT_EQ(msg(SensorParams{}), "");
+  p = {};
+  p.position.latency = -0.1;
+  EXPECT_NE(msg(p).find("sensors.position.latency must be a finite number of seconds"), std::string::npos) << msg(p);
+  p = {};
+  p.angular_rate.rate = 0.0;
+  p.angular_rate.latency = 0.05;
+  EXPECT_NE(msg(p).find("sensors.angular_rate.latency needs a sampling rate > 0"), std::string::npos) << msg(p);
+}
+
+// Latency (issue 13): the sample taken at t_j reaches the controller at the first step at or after
+// t_j + L, exactly; before the first release the t = 0 sample is held.
+TEST(Sensors, LatencyDelaysEachGroupBySamplesTakenAtTheGridTimes) {
+  SensorParams p = Exact();
+  p.attitude.latency = 0.25;        // 10 Hz, 2.5 samples late
+  p.linear_velocity.latency = 0.1;  // 6 Hz
+  p.position.rate = 4.0;
+  p.position.latency = 0.5;         // exactly two samples late
+  const SensorSuite suite(p);
+  auto s = suite.CreateState(1);
+  for (long k = 0; k <= 400; ++k) {
+    const double t = 0.01 * static_cast<double>(k);
+    suite.Sample(t, Ramp(t), s.get());
+    // The latest grid time t_j (sampled at step ceil(100 j / rate)) whose release t_j' + L <= t.
+    auto released = [t](double rate, double latency) {
+      double last = 0.0;
+      for (long j = 0;; ++j) {
+        const double tj = 0.01 * std::ceil(100.0 * static_cast<double>(j) / rate - 1e-9);
+        if (tj + latency > t + 1e-9) break;
+        last = tj;
+      }
+      return last;
+    };
+    const TrueState a = Ramp(released(10.0, 0.25)), v = Ramp(released(6.0, 0.1)), q = Ramp(released(4.0, 0.5));
+    ASSERT_EQ(s->held.rpy, a.rpy) << "k = " << k;
+    ASSERT_EQ(s->held.nu.head<3>(), v.nu.head<3>()) << "k = " << k;
+    ASSERT_EQ(s->held.p_N, q.p_N) << "k = " << k;
+    ASSERT_EQ(s->held.nu.tail<3>(), Ramp(0.01 * static_cast<double>(10 * (k / 10))).nu.tail<3>())
+        << "the group without latency is unchanged, k = " << k;
+  }
+}
+
+TEST(Sensors, LatencyKeepsTheNoiseStreamAndDoesNotAllocate) {
+  // With noise, the delayed group's values are the undelayed ones, shifted: the draws happen at
+  // sampling time, so latency changes when a value is seen, not which value.
+  SensorParams p;
+  p.enabled = true;
+  SensorParams d = p;
+  d.linear_velocity.latency = 1.0 / 6.0 * 3.0;  // three Doppler samples
+  const SensorSuite a(p), b(d);
+  auto sa = a.CreateState(5), sb = b.CreateState(5);
+  std::vector<Vector3> undelayed, delayed;
+  for (long k = 0; k <= 600; ++k) {
+    const double t = 0.01 * static_cast<double>(k);
+    a.Sample(t, Ramp(t), sa.get());
+    b.Sample(t, Ramp(t), sb.get());
+    if (undelayed.empty() || undelayed.back() != sa->held.nu.head<3>()) undelayed.push_back(sa->held.nu.head<3>());
+    if (delayed.empty() || delayed.back() != sb->held.nu.head<3>()) delayed.push_back(sb->held.nu.head<3>());
+    EXPECT_EQ(sa->held.rpy, sb->held.rpy) << "other groups unchanged, k = " << k;
+  }
+  ASSERT_GT(undelayed.size(), 30u);
+  ASSERT_GE(delayed.size(), undelayed.size() - 3);
+  for (std::size_t j = 0; j < delayed.size(); ++j) EXPECT_EQ(delayed[j], undelayed[j]) << j;
+  // Sample() with latency does not allocate: the ring's capacity was fixed by CreateState.
+  const std::size_t capacity = sb->pending[2].ring.size();
+  std::size_t allocations = 0;
+  {
+    uvtrack::testing::AllocationGuard guard;
+    for (long k = 601; k <= 1200; ++k) {
+      const double t = 0.01 * static_cast<double>(k);
+      b.Sample(t, Ramp(t), sb.get());
+    }
+    allocations = guard.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(sb->pending[2].ring.size(), capacity);
 }
 
 // ---- simulator integration ----

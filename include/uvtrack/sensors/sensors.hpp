@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "uvtrack/common/types.hpp"
 #include "uvtrack/control/controller.hpp"
@@ -32,12 +33,14 @@ struct AttitudeSensorParams {
   double sigma_roll = 0.01 * kDegree;    ///< rad
   double sigma_pitch = 0.01 * kDegree;   ///< rad
   double sigma_heading = 0.13 * kDegree; ///< rad
+  double latency = 0.0;                  ///< s; a sample reaches the controller this long after it is taken
 };
 
 /// Body angular rate (p, q, r): PHINS, seed 000 §III-A.
 struct AngularRateSensorParams {
   double rate = 10.0;            ///< Hz; 0 = every plant step
   double sigma = 0.01 * kDegree; ///< rad/s, each axis
+  double latency = 0.0;          ///< s
 };
 
 /// Body linear velocity (u, v, w): Doppler sonar, seed 000 §III-A.
@@ -46,6 +49,7 @@ struct LinearVelocitySensorParams {
   double rate = 6.0;              ///< Hz; 0 = every plant step
   double relative_sigma = 0.003;  ///< 0.3 % of the reading (1 sigma)
   Vector3 bias = Vector3::Zero(); ///< m/s (the paper: zero bias)
+  double latency = 0.0;           ///< s
 };
 
 /// NED position: depth sensor and horizontal tank positioning (assumed; see header comment).
@@ -53,6 +57,7 @@ struct PositionSensorParams {
   double rate = 10.0;             ///< Hz; 0 = every plant step
   double sigma_horizontal = 0.0;  ///< m, north and east (0 = exact)
   double sigma_depth = 0.0;       ///< m (0 = exact)
+  double latency = 0.0;           ///< s
 };
 
 struct SensorParams {
@@ -63,11 +68,24 @@ struct SensorParams {
   PositionSensorParams position;
 };
 
+/// Samples of one group taken but not yet released (latency > 0): a ring of fixed capacity,
+/// allocated when the state is created.
+struct PendingSamples {
+  struct Sample {
+    double release = 0.0;           ///< time at which the controller receives it, s
+    Vector3 value = Vector3::Zero();
+  };
+  std::vector<Sample> ring;
+  std::size_t head = 0, size = 0;
+};
+
 /// Per-run state: the held samples, the next sample index of each group, the generator.
 struct SensorState {
   control::MeasuredState held;  ///< the measured state (zero-order held between samples)
   Vector3 rpy_held = Vector3::Zero();
   std::int64_t next[4] = {0, 0, 0, 0};  ///< next sample index j per group (attitude, rate, velocity, position)
+  PendingSamples pending[4];            ///< per group, with latency
+  bool started = false;                 ///< the first Sample() call has happened
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
 };
@@ -82,7 +100,8 @@ struct TrueState {
 class SensorSuite {
  public:
   /// Validates: rates finite and >= 0; sigmas finite and >= 0; relative_sigma in [0, 1); bias
-  /// finite. Throws uvtrack::Error saying what to change.
+  /// finite; latencies finite, >= 0 and at most 60 s, and > 0 only with a rate > 0. Throws
+  /// uvtrack::Error saying what to change.
   explicit SensorSuite(SensorParams p);
   const SensorParams& params() const { return p_; }
   bool enabled() const { return p_.enabled; }
@@ -97,6 +116,9 @@ class SensorSuite {
   /// advances j past t; the others keep their held value. Updates state->held (p_N, rpy, q_NB,
   /// R_NB, nu). Allocation-free; the number of normal draws per sample is fixed (3 per group, also
   /// when a sigma is 0), so changing one sigma does not shift the other groups' noise.
+  /// With a group latency L > 0 the sample taken at t_j (noise drawn then) is released to `held`
+  /// at the first step t >= t_j + L; the first call (t = 0) also releases its samples at once,
+  /// as if the vehicle had rested in its initial state before the run, so `held` is never empty.
   void Sample(double t, const TrueState& x, SensorState* state) const;
 
  private:
