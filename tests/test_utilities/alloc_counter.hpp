@@ -20,6 +20,12 @@
 // allocator (__libc_malloc & co.). Every allocation is counted exactly once (operator new does not
 // go through the counted malloc). realloc counts as one allocation whenever its size is non-zero.
 // The counter is thread-local: allocations of other threads are not seen.
+//
+// Under AddressSanitizer or ThreadSanitizer (`make test-sanitize`) the sanitizer owns malloc & co.,
+// so only operator new is counted (MallocIsCounted() is false). A test that is only meaningful
+// when malloc is counted too (Eigen's dynamic matrices) starts with
+// UVTRACK_SKIP_UNLESS_MALLOC_COUNTED(), which skips it there with the reason; the tests that only
+// need operator new counted keep running.
 #pragma once
 
 #include <cstdint>
@@ -46,3 +52,14 @@ class AllocationGuard {
 };
 
 }  // namespace uvtrack::testing
+
+/// First statement of a gtest test that needs malloc & co. counted: skips the test (GTEST_SKIP,
+/// with the reason) in a build where they are not. The including test file includes gtest.
+#define UVTRACK_SKIP_UNLESS_MALLOC_COUNTED()                                                            \
+  do {                                                                                                  \
+    if (!::uvtrack::testing::MallocIsCounted()) {                                                       \
+      GTEST_SKIP() << "malloc & co. are not counted in this build (a sanitizer such as ASan owns the C " \
+                      "allocator, see tests/test_utilities/alloc_counter.hpp): Eigen's heap allocations " \
+                      "would go unseen";                                                                \
+    }                                                                                                   \
+  } while (0)

@@ -635,6 +635,7 @@ TEST(QpSolver, WarmStartRefactorsAChangedHessian) {
 // ---- allocation and misuse ----
 
 TEST(QpSolver, SolveDoesNotAllocate) {
+  UVTRACK_SKIP_UNLESS_MALLOC_COUNTED();  // the solver's matrices are Eigen's: malloc must be seen
   std::mt19937 rng(11);
   const KnownQp k = MakeKnownQp(25, 2, 100, 8, &rng);
   const KnownQp k2 = MakeKnownQp(25, 2, 100, 12, &rng);
@@ -671,7 +672,6 @@ TEST(QpSolver, SolveDoesNotAllocate) {
   EXPECT_EQ(solved, 12);
   EXPECT_EQ(other, 6);
   EXPECT_EQ(allocations, 0u);
-  EXPECT_TRUE(uvtrack::testing::MallocIsCounted());  // so Eigen's allocations were seen
 }
 
 TEST(QpSolver, MisuseThrows) {
