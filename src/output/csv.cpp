@@ -24,9 +24,7 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
-std::string Where(const std::filesystem::path& path, std::size_t line) {
-  return path.string() + ":" + std::to_string(line) + ": ";
-}
+std::string Where(const std::string& label, std::size_t line) { return label + ":" + std::to_string(line) + ": "; }
 
 bool NeedsQuotes(std::string_view name) {
   return name.find(',') != std::string_view::npos || name.find('"') != std::string_view::npos;
@@ -52,7 +50,7 @@ void WriteChunk(std::FILE* f, const std::string& buf, const std::filesystem::pat
 }
 
 // Splits the header line into fields (RFC 4180 quoting, no line breaks inside fields).
-std::vector<std::string> ParseHeader(std::string_view line, const std::filesystem::path& path) {
+std::vector<std::string> ParseHeader(std::string_view line, const std::string& path) {
   std::vector<std::string> fields;
   std::size_t i = 0;
   for (;;) {
@@ -157,8 +155,11 @@ void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path) {
 
 sim::Log ReadLogCsv(const std::filesystem::path& path) {
   // A log of a long run is large: allow 1 GiB (about 4e6 rows of 30 columns).
-  const std::string text = ReadTextFile(path, "log CSV file", std::size_t{1} << 30);
-  if (text.empty()) throw Error(path.string() + ": empty file, expected a header row with column names");
+  return ParseLogCsv(ReadTextFile(path, "log CSV file", std::size_t{1} << 30), path.string());
+}
+
+sim::Log ParseLogCsv(std::string_view text, const std::string& path) {
+  if (text.empty()) throw Error(path + ": empty file, expected a header row with column names");
 
   std::size_t pos = 0;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // a UTF-8 byte order mark (spreadsheet exports)

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "scenario/factories.hpp"
+#include "uvtrack/common/text_file.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 
 #ifndef UVTRACK_SOURCE_DATA_DIR
@@ -129,15 +130,19 @@ fs::path ResolveActuationFile(const std::string& name_or_path, const fs::path& b
 
 VehicleInfo LoadVehicle(const std::string& name_or_path) {
   const fs::path file = ResolveVehicleFile(name_or_path, fs::current_path());
-  const YAML::Node node = LoadYamlFile(file.string());
-  FileAttribution files{file.string(), "", {}};
+  return LoadVehicleFromText(ReadTextFile(file, "YAML file"), file.string(), file.stem().string());
+}
+
+VehicleInfo LoadVehicleFromText(const std::string& yaml_text, const std::string& file_label,
+                                const std::string& expected_name) {
+  const YAML::Node node = ParseYaml(yaml_text, file_label);
+  FileAttribution files{file_label, "", {}};
   SourceMap map;
-  const std::string expected = file.stem().string();
   // The control period only matters for a rate-limited default actuation; 0.01 s stands in for display.
-  ParsedVehicle pv = ParseVehicleNode(node, files, &map, "", 0.01, expected);
+  ParsedVehicle pv = ParseVehicleNode(node, files, &map, "", 0.01, expected_name);
   VehicleInfo info;
   info.name = pv.config.name;
-  info.file = file.string();
+  info.file = file_label;
   info.description = pv.config.description;
   info.params = pv.params;
   info.sources = pv.config.sources;

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "uvtrack/sim/log.hpp"
 
@@ -27,6 +28,8 @@ void WriteLogCsv(const sim::Log& log, const std::filesystem::path& path);
 /// A header with no data rows gives a log with zero rows. A '\r' before '\n' and a leading UTF-8
 /// byte order mark are accepted.
 sim::Log ReadLogCsv(const std::filesystem::path& path);
+/// Same, from the file's text; `file_label` stands for the path in messages.
+sim::Log ParseLogCsv(std::string_view text, const std::string& file_label);
 
 /// Appends the CSV spelling of `v` (shortest round-trip decimal; nan, inf, -inf) to `out`.
 void AppendCsvNumber(std::string* out, double v);

@@ -50,6 +50,10 @@ struct VehicleInfo {
 
 /// Loads a shipped vehicle by name or a vehicle file by path. Throws uvtrack::Error (file:line: key: message).
 VehicleInfo LoadVehicle(const std::string& name_or_path);
+/// Same, from a vehicle file's text (file_label is used in messages and as VehicleInfo::file). A
+/// non-empty expected_name must equal the `name` key (LoadVehicle passes the file name's stem).
+VehicleInfo LoadVehicleFromText(const std::string& yaml_text, const std::string& file_label,
+                                const std::string& expected_name = "");
 /// Names of the shipped vehicles (files in <data>/vehicles).
 std::vector<std::string> ListVehicles();
 
