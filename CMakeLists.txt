@@ -4,6 +4,7 @@ project(uvtrack VERSION 0.1.0 LANGUAGES CXX)
 option(UVTRACK_BUILD_TESTS "Build the test suite" ON)
 option(UVTRACK_BUILD_EXAMPLES "Build the examples" ON)
 option(UVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+option(UVTRACK_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only, docs/fuzzing.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,7 +23,8 @@ pkg_check_modules(UVTRACK_IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # Warnings travel through an INTERFACE target, not global flags.
 add_library(uvtrack_warnings INTERFACE)
-target_compile_options(uvtrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized)
+target_compile_options(uvtrack_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 file(GLOB_RECURSE UVTRACK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(uvtrack ${UVTRACK_SOURCES})
@@ -51,6 +53,9 @@ if(UVTRACK_BUILD_EXAMPLES)
 endif()
 if(UVTRACK_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(UVTRACK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and exported package ----

@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 OUT ?= out
 
-.PHONY: deps configure build run test test-sanitize bench clean
+.PHONY: deps deps-fuzz configure build run test test-sanitize fuzz-build fuzz fuzz-ci bench clean
 
 deps:
 	@bash scripts/install_deps.sh
@@ -33,8 +33,33 @@ test-sanitize: deps
 	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
 
+# libFuzzer harnesses (fuzz/, docs/fuzzing.md): clang builds the library with ASan + UBSan and
+# coverage instrumentation into build-fuzz/. `make fuzz` runs every harness FUZZ_SECONDS each;
+# `make fuzz-ci` a bounded FUZZ_CI_SECONDS each. A finding fails the target; its input is in
+# build-fuzz/findings/<harness>/. Not part of CI's run.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_CI_SECONDS ?= 25
+FUZZ_CXX ?= clang++-14
+FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+deps-fuzz:
+	@bash scripts/install_deps.sh --fuzz
+
+fuzz-build: deps-fuzz
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) \
+	  -DUVTRACK_BUILD_FUZZERS=ON -DUVTRACK_BUILD_TESTS=OFF -DUVTRACK_BUILD_EXAMPLES=OFF \
+	  -DUVTRACK_BUILD_BENCHMARKS=OFF "-DCMAKE_CXX_FLAGS=$(FUZZ_FLAGS)" \
+	  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" > /dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target uvtrack_fuzzers uvtrack_cli
+
+fuzz: fuzz-build
+	bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+
+fuzz-ci: fuzz-build
+	bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_CI_SECONDS)
+
 bench: build
 	$(BUILD_DIR)/benchmarks/uvtrack_benchmarks
 
 clean:
-	rm -rf $(BUILD_DIR) $(SAN_DIR) $(OUT)
+	rm -rf $(BUILD_DIR) $(SAN_DIR) $(FUZZ_DIR) $(OUT)

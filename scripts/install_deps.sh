@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages uvtrack needs to build, test and plot.
+# With --fuzz, also those of the libFuzzer harnesses (clang and libFuzzer, `make fuzz`,
+# docs/fuzzing.md); `make deps` (and so `make test` and CI) does not install them.
 # Only packages that are missing are installed; uses sudo when not root.
 set -euo pipefail
 PACKAGES=(
@@ -9,6 +11,15 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev
   gnuplot-nox
 )
+FUZZ_PACKAGES=(
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev
+)
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) PACKAGES+=("${FUZZ_PACKAGES[@]}") ;;
+    *) echo "install_deps: unknown argument '$arg' (expected --fuzz)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -5,8 +5,12 @@ file(GLOB_RECURSE UVTRACK_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/conformance/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
 file(GLOB UVTRACK_TEST_UTIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_utilities/*.cpp)
-add_executable(uvtrack_tests ${UVTRACK_TEST_SOURCES} ${UVTRACK_TEST_UTIL_SOURCES})
-target_include_directories(uvtrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+# The fuzz harnesses' entry functions (fuzz/fuzz_entries.cpp): unit/fuzz_regression_test.cpp
+# replays tests/fuzz_regressions/<harness>/ through them.
+add_executable(uvtrack_tests ${UVTRACK_TEST_SOURCES} ${UVTRACK_TEST_UTIL_SOURCES}
+  ${PROJECT_SOURCE_DIR}/fuzz/fuzz_entries.cpp)
+target_include_directories(uvtrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
+  ${PROJECT_SOURCE_DIR}/fuzz)
 target_link_libraries(uvtrack_tests PRIVATE uvtrack::uvtrack GTest::gtest GTest::gtest_main uvtrack_warnings)
 target_compile_definitions(uvtrack_tests PRIVATE
   UVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
