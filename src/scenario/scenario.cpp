@@ -80,7 +80,12 @@ std::shared_ptr<SpecSource> ReadConfig(YAML::Node root, const std::string& label
 /// resolved scenario written next to the results runs again from anywhere.
 void MakeVehiclePathsAbsolute(ScenarioConfig* cfg, const fs::path& base_dir) {
   auto absolute_if_path = [&](std::string* v) {
-    if (LooksLikePath(*v) && fs::path(*v).is_relative()) *v = fs::weakly_canonical(base_dir / *v).string();
+    if (!LooksLikePath(*v) || !fs::path(*v).is_relative()) return;
+    // A path that cannot be resolved (e.g. a name too long for the file system) is kept as
+    // written, joined to base_dir: ResolveVehicleFile then refuses it at its key's line.
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(base_dir / *v, ec);
+    *v = ec ? (base_dir / *v).lexically_normal().string() : canonical.string();
   };
   if (cfg->vehicle.IsScalar()) {
     std::string v = cfg->vehicle.Scalar();

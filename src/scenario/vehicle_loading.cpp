@@ -57,19 +57,29 @@ void RequireRegularFile(const fs::path& p, const std::string& what) {
   }
 }
 
+/// fs::exists, with a failed look-up (a name too long for the file system, a folder without
+/// search permission, a symbolic link loop) reported as uvtrack::Error instead of
+/// std::filesystem::filesystem_error. `what` names the file ("vehicle file").
+bool PathExists(const fs::path& p, const std::string& what) {
+  std::error_code ec;
+  const bool found = fs::exists(p, ec);
+  if (ec) throw Error(what + " '" + p.string() + "' cannot be looked up: " + ec.message());
+  return found;
+}
+
 }  // namespace
 
 fs::path ResolveVehicleFile(const std::string& name_or_path, const fs::path& base_dir) {
   if (LooksLikePath(name_or_path)) {
     fs::path p(name_or_path);
     if (p.is_relative()) p = base_dir / p;
-    if (!fs::exists(p)) throw Error("vehicle file '" + p.string() + "' does not exist");
+    if (!PathExists(p, "vehicle file")) throw Error("vehicle file '" + p.string() + "' does not exist");
     RequireRegularFile(p, "vehicle file");
     return p;
   }
   for (const auto& d : DataSearchPath()) {
     const fs::path p = d / "vehicles" / (name_or_path + ".yaml");
-    if (fs::exists(p)) return p;
+    if (PathExists(p, "vehicle file")) return p;
   }
   std::string known;
   for (const auto& n : ListVehicles()) known += (known.empty() ? "" : ", ") + n;
@@ -104,14 +114,14 @@ fs::path ResolveActuationFile(const std::string& name_or_path, const fs::path& b
   if (LooksLikePath(name_or_path)) {
     fs::path p(name_or_path);
     if (p.is_relative()) p = base_dir / p;
-    if (!fs::exists(p)) throw Error("actuation file '" + p.string() + "' does not exist");
+    if (!PathExists(p, "actuation file")) throw Error("actuation file '" + p.string() + "' does not exist");
     RequireRegularFile(p, "actuation file");
     return p;
   }
   std::string known;
   for (const auto& d : DataSearchPath()) {
     const fs::path p = d / "vehicles" / "actuation" / (name_or_path + ".yaml");
-    if (fs::exists(p)) return p;
+    if (PathExists(p, "actuation file")) return p;
     std::error_code ec;
     const fs::path dir = d / "vehicles" / "actuation";
     if (known.empty() && fs::is_directory(dir, ec)) {
