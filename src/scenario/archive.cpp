@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "uvtrack/common/text_file.hpp"
 
 namespace uvtrack::scenario {
@@ -311,20 +313,68 @@ YAML::Node YamlWriter::ToNode(const Matrix3Spec& v) {
 
 // ---- documents ----
 
+namespace {
+
+/// Records where each document of a YAML stream starts and where its root node is (the parser's
+/// events; no nodes are built).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    starts.push_back(mark);
+    roots.push_back(YAML::Mark::null_mark());
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { Node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { Node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { Node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& m) {
+    if (!roots.empty() && roots.back().is_null()) roots.back() = m;
+  }
+};
+
+std::string At(const std::string& file_label, const YAML::Mark& m) {
+  std::ostringstream os;
+  os << file_label;
+  if (!m.is_null()) os << ":" << m.line + 1 << ":" << m.column + 1;
+  return os.str();
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& file_label) {
   try {
-    // Every document is parsed: a second one ('---') would otherwise be ignored without a word.
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      std::ostringstream os;
-      os << file_label;
-      const YAML::Mark m = docs[1].Mark();
-      if (!m.is_null()) os << ":" << m.line + 1 << ":" << m.column + 1;
-      os << ": a second YAML document ('---') in the file; a file holds one scenario, vehicle or "
-            "actuation: remove the second document or move it to its own file";
-      throw Error::Located(os.str());
+    // Every document is looked at: a second one ('---') would otherwise be ignored without a word.
+    // Not with YAML::LoadAll: yaml-cpp 0.7 loops forever (allocating) when a document starts with
+    // a token its parser cannot place, e.g. a ',' outside [ ] or { } (the token is never consumed,
+    // so every further "document" starts at the same place). Here at most three documents are
+    // read, and a document that starts where the previous one did is that syntax error.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts docs;
+    while (docs.starts.size() < 3 && parser.HandleNextDocument(docs)) {
+      const std::size_t n = docs.starts.size();
+      if (n >= 2 && docs.starts[n - 1].pos == docs.starts[n - 2].pos) {
+        throw Error::Located(At(file_label, docs.starts[n - 1]) +
+                             ": YAML syntax error: unexpected token here (a stray ',' outside [ ] or { }?)");
+      }
     }
-    return docs.empty() ? YAML::Node() : docs.front();
+    if (docs.starts.size() > 1) {
+      throw Error::Located(At(file_label, docs.roots[1].is_null() ? docs.starts[1] : docs.roots[1]) +
+                           ": a second YAML document ('---') in the file; a file holds one scenario, vehicle or "
+                           "actuation: remove the second document or move it to its own file");
+    }
+    return docs.starts.empty() ? YAML::Node() : YAML::Load(text);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << file_label;
