@@ -126,4 +126,44 @@ TEST(FuzzEntryPoints, ParseLogCsvEqualsReadLogCsvAndNamesTheLabel) {
   }
 }
 
+// ---- the findings' messages: located uvtrack::Errors ----
+
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    (void)uvtrack::scenario::Scenario::FromText(text, "in.yaml", fs::path(UVTRACK_SOURCE_DIR) / "scenarios", sets);
+  } catch (const uvtrack::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(FuzzFindings, AStrayCommaIsALocatedSyntaxError) {
+  EXPECT_EQ(ErrorOf("# a comment\n,\n"),
+            "in.yaml:2:1: YAML syntax error: unexpected token here (a stray ',' outside [ ] or { }?)");
+  EXPECT_EQ(ErrorOf("[a, b]\n,\n"),
+            "in.yaml:2:1: YAML syntax error: unexpected token here (a stray ',' outside [ ] or { }?)");
+  // A second document is still named as such, at its first node.
+  EXPECT_NE(ErrorOf("name: a\n---\nname: b\n").find("in.yaml:3:1: a second YAML document"), std::string::npos);
+}
+
+TEST(FuzzFindings, AVehicleNameTooLongForTheFileSystemIsALocatedError) {
+  const std::string base = uvtrack::ReadTextFile(fs::path(UVTRACK_SOURCE_DIR) / "scenarios" / "default.yaml", "s");
+  const std::string long_name(300, 'a');
+  const auto line_of_vehicle = [&] {
+    const auto pos = base.find("\nvehicle: ");
+    return std::to_string(std::count(base.begin(), base.begin() + static_cast<long>(pos) + 1, '\n') + 1);
+  }();
+  for (const std::string& v : {long_name, long_name + ".yaml", "/" + long_name + ".yaml"}) {
+    SCOPED_TRACE(v);
+    std::string text = base;
+    text.replace(text.find("vehicle: bluerov2_heavy"), 23, "vehicle: " + v);
+    const std::string e = ErrorOf(text);
+    EXPECT_EQ(e.rfind("in.yaml:" + line_of_vehicle + ":", 0), 0u) << e;
+    EXPECT_NE(e.find("cannot be looked up: File name too long"), std::string::npos) << e;
+  }
+  const std::string e = ErrorOf(base, {"actuation_file=" + long_name});
+  EXPECT_NE(e.find("actuation_file: actuation file"), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot be looked up: File name too long"), std::string::npos) << e;
+}
+
 }  // namespace
