@@ -120,6 +120,12 @@ struct VirtualControl {
   Vector6 nu_d_dot = Vector6::Zero();        ///< d(nu_d)/dt along the measured motion
   Matrix6 dnu_d_dot_dnu = Matrix6::Zero();   ///< d(nu_d_dot)/d(nu): the coefficient of nu_dot in nu_d_ddot
   Vector6 nu_d_ddot_rest = Vector6::Zero();  ///< nu_d_ddot with nu_dot = 0
+  /// d(nu_d)/d(nu), for an outer loop whose nu_d depends on the measured body velocity itself (a
+  /// derivative term on the pose error, seed 002 eq. 16). Its nu_d_dot then excludes the term
+  /// dnu_d_dnu * nu_dot, which an inner loop adds with the acceleration it commands (the inner
+  /// loops of seed 002 solve for it exactly). Zero for outer loops whose nu_d depends on the
+  /// pose and the reference only (then nu_d_dot is the whole derivative).
+  Matrix6 dnu_d_dnu = Matrix6::Zero();
   /// The outer loop's outcome (an optimizing guidance law: MPC). A cascade reports it as its own.
   ControlStatus status = ControlStatus::kOk;
   /// The DOFs whose nu_d the outer loop commands (a state-transform MPC commands u, w, q while
