@@ -264,6 +264,68 @@ struct Registration<StateTransformMpcParams> {
   }
 };
 
+// Seed 002 (Tabatabaee-Nasab, Moosavian 2024): outer PID (eq. 16) + FLC / SMC / ATSMC inner loops.
+// The paper's forces are in x, y, z; the examples run on the fully actuated BlueROV2 Heavy and
+// on REMUS 100 (whose default actuation commands only surge of the three).
+template <class P>
+std::vector<ControllerExample> InnerOuterExamples(const char* name, const P& p) {
+  return {{name, p, "bluerov2_heavy", DofMask::All(), 0.02},
+          {std::string(name) + "_remus100", p, "remus100", DofMask::All(), 0.02}};
+}
+
+template <>
+struct Registration<InnerOuterFlcParams> {
+  static constexpr std::string_view kSummary =
+      "outer position PID (eq. 16) + feedback-linearizing velocity loop (eq. 18), forces in x, y, z "
+      "(Tabatabaee-Nasab, Moosavian 2024)";
+  static constexpr std::string_view kDoc = "docs/controllers/inner_outer.md";
+  static constexpr bool kUsesNominal = true;
+  static std::shared_ptr<const Controller> Build(const InnerOuterFlcParams& p, const ControllerBuildContext& ctx) {
+    return MakeInnerOuter(p, ctx.control, RequireNominal(ctx, p.kType));
+  }
+  static std::vector<ControllerExample> Examples() { return InnerOuterExamples("io_flc", InnerOuterFlcParams{}); }
+};
+
+template <>
+struct Registration<InnerOuterSmcParams> {
+  static constexpr std::string_view kSummary =
+      "outer position PID (eq. 16) + integral sliding-mode velocity loop (eqs. 23-24), forces in x, y, z "
+      "(Tabatabaee-Nasab, Moosavian 2024)";
+  static constexpr std::string_view kDoc = "docs/controllers/inner_outer.md";
+  static constexpr bool kUsesNominal = true;
+  static std::shared_ptr<const Controller> Build(const InnerOuterSmcParams& p, const ControllerBuildContext& ctx) {
+    return MakeInnerOuter(p, ctx.control, RequireNominal(ctx, p.kType));
+  }
+  static std::vector<ControllerExample> Examples() {
+    InnerOuterSmcParams tanh;
+    tanh.inner.switching = SwitchingKind::kTanh;
+    tanh.inner.scale_by_inertia = true;
+    auto v = InnerOuterExamples("io_smc", InnerOuterSmcParams{});
+    v.push_back({"io_smc_tanh_scaled", tanh, "bluerov2_heavy", DofMask::All(), 0.02});
+    return v;
+  }
+};
+
+template <>
+struct Registration<InnerOuterAtsmcParams> {
+  static constexpr std::string_view kSummary =
+      "outer position PID (eq. 16) + adaptive integral terminal sliding-mode velocity loop (eqs. 28-32), "
+      "forces in x, y, z (Tabatabaee-Nasab, Moosavian 2024)";
+  static constexpr std::string_view kDoc = "docs/controllers/inner_outer.md";
+  static constexpr bool kUsesNominal = true;
+  static std::shared_ptr<const Controller> Build(const InnerOuterAtsmcParams& p, const ControllerBuildContext& ctx) {
+    return MakeInnerOuter(p, ctx.control, RequireNominal(ctx, p.kType));
+  }
+  static std::vector<ControllerExample> Examples() {
+    InnerOuterAtsmcParams singular;
+    singular.inner.singular_term = true;
+    singular.inner.switching = SwitchingKind::kSat;
+    auto v = InnerOuterExamples("io_atsmc", InnerOuterAtsmcParams{});
+    v.push_back({"io_atsmc_singular_term", singular, "bluerov2_heavy", DofMask::All(), 0.02});
+    return v;
+  }
+};
+
 // ---------------------------------------------------------------- the checks over the list
 
 using Table = registry::RegistryTable<Registration, ControllerSpec>;

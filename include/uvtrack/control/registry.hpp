@@ -20,6 +20,7 @@
 #include "uvtrack/common/registry.hpp"
 #include "uvtrack/control/computed_torque.hpp"
 #include "uvtrack/control/controller.hpp"
+#include "uvtrack/control/inner_outer.hpp"
 #include "uvtrack/control/open_loop.hpp"
 #include "uvtrack/control/pid.hpp"
 #include "uvtrack/control/se3_adaptive.hpp"
@@ -47,7 +48,8 @@ struct UnregisteredProbeParams {
 using ControllerSpec =
     std::variant<PidParams, ComputedTorqueParams, TorpedoAutopilotParams, NtsmcBacksteppingParams, SaturatedAdaptiveBacksteppingSpec,
                  Se3PdParams, Se3MbcParams, Se3AmbcSpec, OpenLoopParams,
-                 StateTransformMpcParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
+                 StateTransformMpcParams, InnerOuterFlcParams, InnerOuterSmcParams,
+                 InnerOuterAtsmcParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
 
 /// What a controller is built with besides its spec.
 struct ControllerBuildContext {
