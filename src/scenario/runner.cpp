@@ -137,7 +137,10 @@ metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log) {
   return metrics::ComputeStandardMetrics(log, ScenarioMetricOptions(s));
 }
 
-RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall) {
+namespace {
+
+/// Everything of a summary but the metrics.
+RunSummary SummaryOf(const RunSetup& setup, const sim::RunResult& r, double wall) {
   RunSummary sum;
   sum.controller = setup.controller_name;
   sum.controller_type = setup.controller_type;
@@ -146,14 +149,26 @@ RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunRes
   sum.t_end = r.t_end;
   sum.steps = r.steps;
   sum.wall_seconds = wall;
-  if (r.log.rows() >= 2) {
-    try {
-      sum.metrics = ScenarioMetrics(s, r.log);
-    } catch (const Error&) {
-      // A diverged run may end before the metric window starts: metrics are then absent.
-      if (r.status == sim::RunStatus::kReachedEnd) throw;
-    }
+  return sum;
+}
+
+/// compute()'s metrics; a run that did not reach its end may stop before the metric window
+/// starts, so its metric errors mean "no metrics" (those of a complete run are rethrown).
+template <class F>
+metrics::MetricSet MetricsOfRun(sim::RunStatus status, const F& compute) {
+  try {
+    return compute();
+  } catch (const Error&) {
+    if (status == sim::RunStatus::kReachedEnd) throw;
+    return {};
   }
+}
+
+}  // namespace
+
+RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall) {
+  RunSummary sum = SummaryOf(setup, r, wall);
+  if (r.log.rows() >= 2) sum.metrics = MetricsOfRun(r.status, [&] { return ScenarioMetrics(s, r.log); });
   return sum;
 }
 
@@ -215,15 +230,11 @@ class RunOutputSink final : public sim::LogSink {
     if (error_) std::rethrow_exception(error_);
     if (!csv_) csv_ = std::make_unique<output::LogCsvWriter>(r.log, csv_path_);
     csv_->Close();
-    try {
+    return MetricsOfRun(r.status, [&]() -> metrics::MetricSet {
       if (metrics_error_) std::rethrow_exception(metrics_error_);
       if (!metrics_ || metrics_->rows_seen() < 2) return {};
       return metrics_->Finish();
-    } catch (const Error&) {
-      // A run that did not reach its end may stop before the metric window: no metrics then.
-      if (r.status == sim::RunStatus::kReachedEnd) throw;
-      return {};
-    }
+    });
   }
   sim::Log TakePlotLog() { return thinner_.Finish(); }
 
@@ -270,14 +281,7 @@ RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt,
   const auto t0 = Clock::now();
   sim.RunStreaming(setup.initial_state, setup.seed, &sink, &result, MakeProgress(opt.progress, setup.controller_name));
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  RunSummary sum;
-  sum.controller = setup.controller_name;
-  sum.controller_type = setup.controller_type;
-  sum.status = result.status;
-  sum.reason = result.reason;
-  sum.t_end = result.t_end;
-  sum.steps = result.steps;
-  sum.wall_seconds = wall;
+  RunSummary sum = SummaryOf(setup, result, wall);
   sum.metrics = sink.Finish(result);
   sum.peak_rss_mib = PeakRssMib();
   *plot_log = sink.TakePlotLog();
