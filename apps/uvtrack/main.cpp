@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_common.hpp"
 #include "tune_command.hpp"
 #include "uvtrack/actuation/actuation.hpp"
 #include "uvtrack/common/cancel.hpp"
@@ -416,23 +417,7 @@ int main(int argc, char** argv) {
     opt.warnings = &std::cerr;
     if (!quiet) PrintEffects(s);
     if (*run) {
-      std::size_t idx = 0;
-      if (!controller_name.empty()) {
-        bool found = false;
-        std::string names;
-        for (std::size_t i = 0; i < s.num_controllers(); ++i) {
-          names += (i ? ", " : "") + s.controller_name(i);
-          if (s.controller_name(i) == controller_name) {
-            idx = i;
-            found = true;
-          }
-        }
-        if (!found) {
-          std::cerr << "error: --controller " << controller_name << ": no such controller in " << scenario_file
-                    << " (it has: " << names << ")\n";
-          return kExitBadInput;
-        }
-      }
+      const std::size_t idx = uvtrack::cli::ControllerIndex(s, controller_name, scenario_file);
       const auto sum = scenario::RunAndWrite(s, idx, out_dir, opt);
       std::cout << scenario::MetricsTable({sum}, false);
       std::cout << "results written to " << out_dir << "\n";

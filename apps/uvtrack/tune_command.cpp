@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_common.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/common/text_file.hpp"
@@ -84,22 +85,7 @@ int RunTuneCommand(TuneCommand c, bool quiet, bool plots) {
   c.options.params = tune::ParseParameters(c.params_text);
   const scenario::Scenario s = scenario::Scenario::Load(c.scenario_file, c.sets);
   for (const auto& w : s.warnings()) std::cerr << "warning: " << w << "\n";
-  c.options.controller = 0;
-  if (!c.controller_name.empty()) {
-    bool found = false;
-    std::string names;
-    for (std::size_t i = 0; i < s.num_controllers(); ++i) {
-      names += (i ? ", " : "") + s.controller_name(i);
-      if (s.controller_name(i) == c.controller_name) {
-        c.options.controller = i;
-        found = true;
-      }
-    }
-    if (!found) {
-      throw Error("--controller " + c.controller_name + ": no such controller in " + c.scenario_file +
-                  " (it has: " + names + ")");
-    }
-  }
+  c.options.controller = ControllerIndex(s, c.controller_name, c.scenario_file);
   c.controller_name = s.controller_name(c.options.controller);
   if (!quiet) {
     c.options.minimize.on_iteration = [t0](const tune::IterationRecord& rec) {
