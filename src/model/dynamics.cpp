@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "uvtrack/math/dual.hpp"
 #include "uvtrack/math/rotations.hpp"
 
 namespace uvtrack::model {
@@ -61,7 +62,78 @@ void ZeroMunkEntries(Matrix6* C) {
 // sign(x) with sign(0) = 0: the derivative of |x| used at (and away from) its kink.
 double Sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+// The optional hull terms (HullTerms) as a left-hand-side force, accumulated into f. Written once
+// for a scalar T: double for the force, math::Dual<6> seeded with nu_r for its exact Jacobian.
+// Where a term has no derivative (U_r at rest, alpha at u_r = w_r = 0) the inner function is held
+// constant (zero derivative), the convention of sign(0) = 0 used for |x| elsewhere.
+template <class T>
+void AddHullForce(const HullTerms& h, const Matrix6& D_lin, const T* x, T* f) {
+  using std::abs;
+  using std::atan2;
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
+  constexpr double kPi = 3.14159265358979323846;
+  const T U2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+  if (h.fade_dofs.bits != 0u) {
+    const T U = U2 > T(0.0) ? sqrt(U2) : T(0.0);
+    const T lost = 1.0 - exp(-h.fade_rate * U);  // D_ii (1 - exp(-k U)) is taken off D_ii
+    for (int i = 0; i < 6; ++i) {
+      if (h.fade_dofs.has(i)) f[i] = f[i] - D_lin(i, i) * lost * x[i];
+    }
+  }
+  if (h.lift_drag) {
+    const T uw2 = x[0] * x[0] + x[2] * x[2];
+    const T alpha = uw2 > T(0.0) ? atan2(x[2], x[0]) : T(0.0);
+    const double AR = h.ld_span * h.ld_span / h.ld_area;
+    const double cl_alpha = kPi * AR / (1.0 + std::sqrt(1.0 + 0.25 * AR * AR));
+    const T CL = cl_alpha * alpha;
+    const T CD = h.ld_cd0 + CL * CL / (kPi * h.ld_oswald * AR);
+    const T qS = 0.5 * h.ld_gain * h.ld_density * h.ld_area * U2;
+    const T F_D = qS * CD;
+    const T F_L = qS * CL;
+    const T ca = cos(alpha), sa = sin(alpha);
+    f[0] = f[0] - (-ca * F_D + sa * F_L);  // right-hand-side X moved to the left
+    f[2] = f[2] - (-sa * F_D - ca * F_L);  // right-hand-side Z moved to the left
+  }
+  if (h.cross_flow) {
+    const double c = 0.5 * h.cf_gain * h.cf_density * h.cf_draft * h.cf_cd2d;
+    const double dx = h.cf_length / h.cf_intervals;
+    T Y(0.0), N(0.0);
+    for (int i = 0; i <= h.cf_intervals; ++i) {
+      const double xi = -0.5 * h.cf_length + i * dx;
+      const T s = x[1] + xi * x[5];
+      const T drag = c * dx * abs(s) * s;
+      Y = Y - drag;
+      N = N - xi * drag;
+    }
+    f[1] = f[1] - Y;
+    f[5] = f[5] - N;
+  }
+}
+
 }  // namespace
+
+Vector6 HullForce(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r) {
+  double f[6] = {0, 0, 0, 0, 0, 0};
+  AddHullForce(h, D_lin, nu_r.data(), f);
+  return Vector6(f[0], f[1], f[2], f[3], f[4], f[5]);
+}
+
+Matrix6 HullForceJacobian(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r) {
+  using D6 = math::Dual<6>;
+  D6 x[6], f[6];
+  for (int i = 0; i < 6; ++i) {
+    x[i] = D6::Variable(nu_r[i], i);
+    f[i] = D6(0.0);
+  }
+  AddHullForce(h, D_lin, x, f);
+  Matrix6 J;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) J(i, j) = f[i].d[static_cast<std::size_t>(j)];
+  return J;
+}
 
 Vector6 AddedMassCoriolisForce(const VehicleParams& p, const Vector6& nu_r) {
   switch (p.added_mass_coriolis) {
@@ -95,6 +167,7 @@ Vector6 DampingForce(const VehicleParams& p, const Vector6& nu_r) {
     }
     f[t.dof] -= v;  // right-hand-side force moved to the left-hand side
   }
+  if (p.hull.any()) f += HullForce(p.hull, p.D_lin, nu_r);
   return f;
 }
 
@@ -174,6 +247,7 @@ Matrix6 DampingForceJacobian(const VehicleParams& p, const Vector6& nu_r) {
       J(t.dof, j) -= v;  // right-hand-side force moved to the left-hand side
     }
   }
+  if (p.hull.any()) J += HullForceJacobian(p.hull, p.D_lin, nu_r);
   return J;
 }
 

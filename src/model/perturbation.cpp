@@ -12,12 +12,12 @@ namespace uvtrack::model {
 namespace {
 
 constexpr const char* kGroups =
-    "mass, inertia, added_mass, damping.linear, damping.quadratic, damping.coupled_quadratic, damping.terms, weight, "
-    "buoyancy, r_g, r_b";
+    "mass, inertia, added_mass, damping.linear, damping.quadratic, damping.coupled_quadratic, damping.terms, "
+    "damping.hull, weight, buoyancy, r_g, r_b";
 
 bool KnownGroup(const std::string& g) {
   for (const char* k : {"mass", "inertia", "added_mass", "damping.linear", "damping.quadratic",
-                        "damping.coupled_quadratic", "damping.terms", "weight", "buoyancy", "r_g", "r_b"}) {
+                        "damping.coupled_quadratic", "damping.terms", "damping.hull", "weight", "buoyancy", "r_g", "r_b"}) {
     if (g == k) return true;
   }
   return false;
@@ -89,6 +89,11 @@ VehicleParams PerturbVehicle(const VehicleParams& nominal, const PerturbationSpe
       for (int i = 0; i < 6; ++i) p.D_coupled[i] *= draw("damping.coupled_quadratic[" + std::to_string(i) + "]");
     } else if (name == "damping.terms") {
       for (auto& t : p.hydro_terms) t.coeff *= draw("damping.terms." + t.name);
+    } else if (name == "damping.hull") {
+      // The hull's lift/drag and cross-flow forces, one factor each (drawn even when a term is off,
+      // so that the factor list has the same shape for every vehicle).
+      p.hull.ld_gain *= draw("damping.hull.lift_drag");
+      p.hull.cf_gain *= draw("damping.hull.cross_flow");
     } else if (name == "weight") {
       p.weight *= draw("weight");
     } else if (name == "buoyancy") {

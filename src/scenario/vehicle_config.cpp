@@ -1,5 +1,7 @@
 #include "scenario/vehicle_config.hpp"
 
+#include <cmath>
+
 #include "scenario/scenario_config.hpp"
 #include "uvtrack/model/vehicle_model.hpp"
 
@@ -89,6 +91,51 @@ model::VehicleParams ToVehicleParams(const VehicleConfig& c, const SourceMap& ma
     }
     p.hydro_terms.push_back(h);
   }
+  if (c.damping.hull) {
+    const HullConfig& h = *c.damping.hull;
+    const std::string hp = Join(root, "damping.hull");
+    auto positive = [&](const std::string& key, double v) {
+      if (!(std::isfinite(v) && v > 0.0)) map.Fail(hp + "." + key, "must be a finite number > 0");
+    };
+    if (h.linear_fade) {
+      p.hull.fade_dofs = ParseDofList(h.linear_fade->dofs, map, hp + ".linear_fade.dofs");
+      if (p.hull.fade_dofs.bits == 0u) map.Fail(hp + ".linear_fade.dofs", "list at least one DOF (e.g. [surge, sway])");
+      if (!(std::isfinite(h.linear_fade->rate) && h.linear_fade->rate >= 0.0)) {
+        map.Fail(hp + ".linear_fade.rate", "must be a finite number >= 0 (1/(m/s); PVS uses 3)");
+      }
+      p.hull.fade_rate = h.linear_fade->rate;
+    }
+    if (h.lift_drag) {
+      const LiftDragConfig& l = *h.lift_drag;
+      positive("lift_drag.density", l.density);
+      positive("lift_drag.span", l.span);
+      positive("lift_drag.area", l.area);
+      positive("lift_drag.oswald", l.oswald);
+      if (!(std::isfinite(l.cd0) && l.cd0 >= 0.0)) map.Fail(hp + ".lift_drag.cd0", "must be a finite number >= 0");
+      p.hull.lift_drag = true;
+      p.hull.ld_density = l.density;
+      p.hull.ld_span = l.span;
+      p.hull.ld_area = l.area;
+      p.hull.ld_cd0 = l.cd0;
+      p.hull.ld_oswald = l.oswald;
+    }
+    if (h.cross_flow) {
+      const CrossFlowConfig& x = *h.cross_flow;
+      positive("cross_flow.density", x.density);
+      positive("cross_flow.length", x.length);
+      positive("cross_flow.draft", x.draft);
+      positive("cross_flow.cd_2d", x.cd_2d);
+      if (x.intervals < 1 || x.intervals > 1000) {
+        map.Fail(hp + ".cross_flow.intervals", "must be an integer in [1, 1000] (PVS uses 20)");
+      }
+      p.hull.cross_flow = true;
+      p.hull.cf_density = x.density;
+      p.hull.cf_length = x.length;
+      p.hull.cf_draft = x.draft;
+      p.hull.cf_cd2d = x.cd_2d;
+      p.hull.cf_intervals = x.intervals;
+    }
+  }
   p.locked = ParseDofList(c.locked_dofs, map, Join(root, "locked_dofs"));
   for (const auto& issue : model::CheckVehicleParams(p)) {
     map.Fail(Join(root, issue.key), issue.message);
@@ -108,6 +155,11 @@ std::vector<std::string> NumericKeyPaths(const VehicleConfig& c) {
   if (!c.damping.quadratic.isZero(0.0)) k.push_back("damping.quadratic");
   if (c.damping.coupled_quadratic) k.push_back("damping.coupled_quadratic");
   for (const auto& t : c.damping.terms) k.push_back("damping.terms." + t.name);
+  if (c.damping.hull) {
+    if (c.damping.hull->linear_fade) k.push_back("damping.hull.linear_fade");
+    if (c.damping.hull->lift_drag) k.push_back("damping.hull.lift_drag");
+    if (c.damping.hull->cross_flow) k.push_back("damping.hull.cross_flow");
+  }
   if (c.actuation) {
     using Dynamics = actuation::ThrusterParams::Dynamics;
     if (const auto* gf = std::get_if<actuation::GeneralizedForceSpec>(&*c.actuation)) {

@@ -59,18 +59,79 @@ struct HydroTermConfig {
   }
 };
 
+/// damping.hull (model::HullTerms; docs/vehicle_format.md, "Hull terms").
+struct LinearFadeConfig {
+  using IsConfigStruct = void;
+  std::vector<std::string> dofs;
+  double rate = 0.0;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("dofs", &dofs, kRequired);
+    a->Visit("rate", &rate, kRequired);
+  }
+};
+
+struct LiftDragConfig {
+  using IsConfigStruct = void;
+  double density = 0.0;
+  double span = 0.0;
+  double area = 0.0;
+  double cd0 = 0.0;
+  double oswald = 0.0;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("density", &density, kRequired);
+    a->Visit("span", &span, kRequired);
+    a->Visit("area", &area, kRequired);
+    a->Visit("cd0", &cd0, kRequired);
+    a->Visit("oswald", &oswald, kRequired);
+  }
+};
+
+struct CrossFlowConfig {
+  using IsConfigStruct = void;
+  double density = 0.0;
+  double length = 0.0;
+  double draft = 0.0;
+  double cd_2d = 0.0;
+  int intervals = 0;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("density", &density, kRequired);
+    a->Visit("length", &length, kRequired);
+    a->Visit("draft", &draft, kRequired);
+    a->Visit("cd_2d", &cd_2d, kRequired);
+    a->Visit("intervals", &intervals, kRequired);
+  }
+};
+
+struct HullConfig {
+  using IsConfigStruct = void;
+  std::optional<LinearFadeConfig> linear_fade;
+  std::optional<LiftDragConfig> lift_drag;
+  std::optional<CrossFlowConfig> cross_flow;
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("linear_fade", &linear_fade);
+    a->Visit("lift_drag", &lift_drag);
+    a->Visit("cross_flow", &cross_flow);
+  }
+};
+
 struct DampingConfig {
   using IsConfigStruct = void;
   Matrix6Spec linear;
   Vector6 quadratic = Vector6::Zero();
   std::optional<std::vector<Matrix6Spec>> coupled_quadratic;
   std::vector<HydroTermConfig> terms;
+  std::optional<HullConfig> hull;
   template <class A>
   void Serialize(A* a) {
     a->Visit("linear", &linear);
     a->Visit("quadratic", &quadratic);
     a->Visit("coupled_quadratic", &coupled_quadratic);
     a->Visit("terms", &terms);
+    a->Visit("hull", &hull);
   }
 };
 

@@ -24,6 +24,10 @@ Vector6 AddedMassCoriolisForce(const VehicleParams& p, const Vector6& nu_r);
 /// derivative terms, i.e. the force that appears on the left-hand side of the equations of motion.
 Vector6 DampingForce(const VehicleParams& p, const Vector6& nu_r);
 
+/// The left-hand-side force of the optional hull terms alone (fade, lift/drag, cross-flow; see
+/// HullTerms), part of DampingForce. D_lin is the vehicle's undamped linear damping matrix.
+Vector6 HullForce(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r);
+
 /// g(eta) from W, B, r_g, r_b for attitude R_NB (Fossen 2021 eq. 4.6).
 Vector6 RestoringForce(const VehicleParams& p, const Matrix3& R_NB);
 
@@ -45,6 +49,10 @@ Matrix6 AddedMassCoriolisForceJacobian(const VehicleParams& p, const Vector6& nu
 ///   D_lin + diag(2 D_quad_i |nu_i|) + sum_i (|nu_i| D_i + sign(nu_i) (D_i nu) e_i^T)
 ///   - sum_terms coeff * d(prod_k f_k)/d nu   (f_k = nu_j: 1; f_k = |nu_j|: sign(nu_j)).
 Matrix6 DampingForceJacobian(const VehicleParams& p, const Vector6& nu_r);
+
+/// d HullForce / d nu_r, exact (forward-mode dual numbers, docs/math_dual.md); where a term has
+/// no derivative (the speed U_r at rest, alpha at u_r = w_r = 0) it is held constant.
+Matrix6 HullForceJacobian(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r);
 
 /// d g / d delta for the body-frame rotation perturbation R_NB Exp(S(delta)), delta in B:
 ///   -[(W - B) S(R^T e3); S(W r_g - B r_b) S(R^T e3)]   (d(R^T e3) = S(R^T e3) delta).

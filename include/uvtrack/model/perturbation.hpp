@@ -19,7 +19,8 @@ struct PerturbationSpec {
   /// Each chosen entry is scaled by 1 + U(-fraction, fraction), independently; 0 <= fraction < 1.
   double fraction = 0.0;
   /// Parameter groups: mass, inertia, added_mass, damping.linear, damping.quadratic,
-  /// damping.coupled_quadratic, damping.terms, weight, buoyancy, r_g, r_b (each at most once).
+  /// damping.coupled_quadratic, damping.terms, damping.hull (the hull's lift/drag and cross-flow
+  /// forces, one factor each), weight, buoyancy, r_g, r_b (each at most once).
   std::vector<std::string> parameters;
   /// Fixed seed of the draw; none = the run's seed.
   std::optional<std::uint64_t> seed;

@@ -30,6 +30,46 @@ struct HydroTerm {
   std::string name;                 ///< e.g. "Y_uv", for provenance tables
 };
 
+/// Optional hull terms of Fossen's spheroid-hull AUV model (Python Vehicle Simulator remus100.py
+/// and lib/gnc.py, commit c717e073d7a8; MSS remus100.m), which the constant-coefficient damping
+/// above can only approximate. All are velocity-only terms of D(nu_r) nu_r, so they move with the
+/// damping: dissipative, with exact Jacobians (docs/vehicle_format.md section "hull",
+/// docs/vehicle_model.md). Off unless set.
+struct HullTerms {
+  /// Linear-damping fade: D_lin(i, i) -> D_lin(i, i) exp(-fade_rate U_r) for i in fade_dofs,
+  /// U_r = |(u_r, v_r, w_r)| (PVS: D11, D22 times exp(-3 U_r)). Off-diagonal entries unchanged.
+  DofMask fade_dofs = DofMask::None();
+  double fade_rate = 0.0;  ///< 1/(m/s)
+
+  /// Hull lift and drag as a wing of span b and area S (PVS forceLiftDrag with coeffLiftDrag,
+  /// sigma = 0): alpha = atan2(w_r, u_r), CL = CL_alpha alpha, CD = CD_0 + CL^2 / (pi e AR),
+  /// AR = b^2 / S, CL_alpha = pi AR / (1 + sqrt(1 + (AR/2)^2)), F = 1/2 rho U_r^2 S C,
+  /// X = -cos(alpha) F_D + sin(alpha) F_L, Z = -sin(alpha) F_D - cos(alpha) F_L (right-hand side).
+  bool lift_drag = false;
+  double ld_density = 0.0;  ///< rho, kg/m^3
+  double ld_span = 0.0;     ///< b, m
+  double ld_area = 0.0;     ///< S, m^2
+  double ld_cd0 = 0.0;      ///< CD_0 (parasitic drag, alpha = 0)
+  double ld_oswald = 0.0;   ///< e (Oswald efficiency number)
+
+  /// Cross-flow drag by strip theory (PVS crossFlowDrag): with c = 1/2 rho T Cd_2D and
+  /// x_i = -L/2 + i L/n, i = 0..n (n + 1 points, each weighted dx = L/n, as PVS sums them):
+  /// Y = -c sum |v_r + x_i r| (v_r + x_i r) dx,  N = -c sum x_i |v_r + x_i r| (v_r + x_i r) dx.
+  bool cross_flow = false;
+  double cf_density = 0.0;  ///< rho, kg/m^3
+  double cf_length = 0.0;   ///< L, m
+  double cf_draft = 0.0;    ///< T (the diameter of an axisymmetric hull), m
+  double cf_cd2d = 0.0;     ///< 2-D cross-flow drag coefficient (Hoerner)
+  int cf_intervals = 0;     ///< n
+
+  /// Multipliers of the lift/drag and cross-flow forces (1 as read; the plant perturbation group
+  /// damping.hull draws them, docs/scenario_format.md).
+  double ld_gain = 1.0;
+  double cf_gain = 1.0;
+
+  bool any() const { return fade_dofs.bits != 0u || lift_drag || cross_flow; }
+};
+
 struct VehicleParams {
   std::string name;
 
@@ -59,6 +99,7 @@ struct VehicleParams {
   bool has_coupled_quadratic = false;
   std::array<Matrix6, 6> D_coupled{};  ///< fully coupled quadratic: sum_i |nu_i| D_i nu (seed 000)
   std::vector<HydroTerm> hydro_terms;   ///< right-hand-side derivative terms (SNAME sign)
+  HullTerms hull;                       ///< optional nonlinear hull terms (Fossen's AUV model)
 
   /// DOFs removed exactly from the dynamics (their velocity and acceleration are zero; a locked
   /// rotational DOF also holds its Euler angle, see docs/conventions.md).
