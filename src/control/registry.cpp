@@ -326,6 +326,30 @@ struct Registration<InnerOuterAtsmcParams> {
   }
 };
 
+template <>
+struct Registration<ZigZagParams> {
+  static constexpr std::string_view kSummary =
+      "zig-zag manoeuvre: a yaw (or pitch) moment reversed each time the heading (or pitch) deviation "
+      "reaches the switch angle, with a constant surge force";
+  static constexpr std::string_view kDoc = "docs/controllers/zigzag.md";
+  static constexpr bool kUsesNominal = false;
+  static std::shared_ptr<const Controller> Build(const ZigZagParams& p, const ControllerBuildContext& ctx) {
+    return std::make_shared<ZigZagController>(p, ctx.control);
+  }
+  static std::vector<ControllerExample> Examples() {
+    ZigZagParams horizontal;  // full rudder (beyond the 4.466 N m limit), 20 deg switch, full thrust
+    horizontal.command = 10.0;
+    horizontal.switch_angle = 20.0 * std::numbers::pi / 180.0;
+    horizontal.t_start = 0.5;
+    horizontal.surge_force = 41.2;
+    ZigZagParams vertical = horizontal;
+    vertical.dof = Dof::kPitch;
+    vertical.switch_angle = 10.0 * std::numbers::pi / 180.0;
+    return {{"zigzag_horizontal", horizontal, "remus100", DofMask::All(), 0.02},
+            {"zigzag_vertical", vertical, "remus100", DofMask::All(), 0.02}};
+  }
+};
+
 // ---------------------------------------------------------------- the checks over the list
 
 using Table = registry::RegistryTable<Registration, ControllerSpec>;

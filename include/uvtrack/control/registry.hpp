@@ -28,6 +28,7 @@
 #include "uvtrack/control/ntsmc_backstepping.hpp"
 #include "uvtrack/control/saturated_adaptive_backstepping.hpp"
 #include "uvtrack/control/torpedo_autopilot.hpp"
+#include "uvtrack/control/zigzag.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 
 namespace uvtrack::control {
@@ -49,7 +50,7 @@ using ControllerSpec =
     std::variant<PidParams, ComputedTorqueParams, TorpedoAutopilotParams, NtsmcBacksteppingParams, SaturatedAdaptiveBacksteppingSpec,
                  Se3PdParams, Se3MbcParams, Se3AmbcSpec, OpenLoopParams,
                  StateTransformMpcParams, InnerOuterFlcParams, InnerOuterSmcParams,
-                 InnerOuterAtsmcParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
+                 InnerOuterAtsmcParams, ZigZagParams UVTRACK_REGISTRY_PROBE_ALTERNATIVE>;
 
 /// What a controller is built with besides its spec.
 struct ControllerBuildContext {
