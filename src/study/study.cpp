@@ -21,6 +21,7 @@ StudyContent RunJhuAmbc(const StudyContext& ctx);
 StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
 StudyContent RunStateTransformMpc(const StudyContext& ctx);
 StudyContent RunInnerOuterAtsmc(const StudyContext& ctx);
+StudyContent RunRemus100Manoeuvres(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -61,6 +62,12 @@ const std::vector<Entry>& Registry() {
         "seed 002: SLSQP-tuned outer PID with FL, SMC and adaptive integral terminal SMC inner loops; four starts, "
         "disturbance (40) under five readings, held-out seeds"},
        internal::RunInnerOuterAtsmc},
+      {{"remus100-manoeuvres",
+        "REMUS 100 manoeuvring tests on Fossen's model (PVS remus100.py) with the speed calibration of Allen, Vorus, "
+        "Prestero (2000)",
+        "issue 11: steady speed, turning circle, horizontal and vertical zig-zags on remus100, remus100_full and "
+        "remus100_fins (propeller and fins through the allocation)"},
+       internal::RunRemus100Manoeuvres},
   };
   return entries;
 }

@@ -1,0 +1,285 @@
+// REMUS 100 manoeuvring tests (docs/studies/remus100-manoeuvres.md): the same open-loop and
+// zig-zag tests on three models of one vehicle — `remus100` (constant-coefficient hull,
+// generalized force), `remus100_full` (Fossen's full hull terms, generalized force) and
+// `remus100_fins` (full hull with the propeller and fins, Fossen's reference model) — and the
+// published steady speed. Criteria fixed before the first evaluation (section 3 of the page).
+#include <cmath>
+#include <sstream>
+
+#include "study/study_internal.hpp"
+#include "uvtrack/common/error.hpp"
+#include "uvtrack/metrics/manoeuvres.hpp"
+#include "uvtrack/output/table.hpp"
+
+namespace uvtrack::study::internal {
+
+namespace {
+
+constexpr const char* kStudy = "remus100-manoeuvres";
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- Criteria (fixed before evaluation) ----
+constexpr double kPublishedSpeed = 2.5;       // m/s at 1525 rpm (Allen, Vorus, Prestero 2000)
+constexpr double kSpeedTolerance = 0.125;     // m/s: 5 %
+constexpr double kBalanceTolerance = 0.2;     // %: simulated steady speed vs the surge balance root
+constexpr double kMomentTolerance = 1.0;      // %: fin yaw moment vs 1/2 rho U_rh^2 A CL delta_max |x_r|
+constexpr double kSteadyWindow = 20.0;        // s: steady values are means over the last 20 s
+constexpr double kTurnExecute = 40.0;         // s (turning.yaml)
+constexpr double kTurnSteady = 40.0;          // s: steady-turn window of the turning circle
+
+// ---- Published model numbers (PVS remus100.py, commit c717e073d7a8; docs/vehicles/remus100.md §2) ----
+constexpr double kRho = 1026.0;
+constexpr double kDp = 0.14, kKT0 = 0.4566, kKTmax = 0.1798, kJmax = 0.6632, kWake = 0.944, kTdeduct = 0.1;
+constexpr double kNmax = 1525.0 / 60.0;       // rps
+constexpr double kSurgeDrag = 6.10891;        // 1/2 rho S CD_0, kg/m
+constexpr double kD11 = 1.59341;              // N s/m (low-speed)
+constexpr double kSurgeLimit = 41.20;         // N (generalized-force vehicles)
+constexpr double kFinArea = 2 * 0.00665, kClRudder = 0.5, kXr = 0.8, kDeltaMax = 15.0 * kPi / 180.0;
+
+struct Vehicle {
+  std::string name;   ///< vehicle file
+  std::string label;  ///< for the tables
+  bool fins = false;
+  bool fade = false;  ///< linear surge damping fades with exp(-3 U)
+};
+
+const std::vector<Vehicle>& Vehicles() {
+  static const std::vector<Vehicle> v = {
+      {"remus100", "remus100 (constant coefficients, generalized force)", false, false},
+      {"remus100_full", "remus100_full (full hull, generalized force)", false, true},
+      {"remus100_fins", "remus100_fins (full hull, propeller and fins)", true, true},
+  };
+  return v;
+}
+
+/// Root of the surge balance thrust(U) = drag(U) by bisection on [0.5, 4] m/s, from the published
+/// formulas (not from uvtrack's model code).
+double BalanceSpeed(const Vehicle& v) {
+  auto thrust = [&](double U) {
+    if (!v.fins) return kSurgeLimit;
+    const double slope = (kKTmax - kKT0) / kJmax;
+    return (1.0 - kTdeduct) * kRho * std::pow(kDp, 4) * (kKT0 * kNmax * kNmax + slope * (kWake * U / kDp) * kNmax);
+  };
+  auto drag = [&](double U) { return kSurgeDrag * U * U + kD11 * (v.fade ? std::exp(-3.0 * U) : 1.0) * U; };
+  double a = 0.5, b = 4.0;
+  for (int i = 0; i < 100; ++i) {
+    const double m = 0.5 * (a + b);
+    (thrust(m) - drag(m) > 0.0 ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+std::vector<double> Speed(const sim::Log& log) {
+  const auto& u = log.column("u");
+  const auto& v = log.column("v");
+  const auto& w = log.column("w");
+  std::vector<double> U(u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) U[k] = std::sqrt(u[k] * u[k] + v[k] * v[k] + w[k] * w[k]);
+  return U;
+}
+
+struct VehicleResults {
+  double steady_speed = 0.0, balance_speed = 0.0, t95 = 0.0;
+  metrics::TurningCircle turn;
+  double fin_moment_ratio = std::nan("");  ///< fins only: mean |N| / formula over the steady turn
+  metrics::ZigZag zz20, zz10, vzz;
+};
+
+const sim::RunResult& Only(const CaseRuns& c) { return c.results.front(); }
+
+}  // namespace
+
+StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
+  StudyContent out;
+  out.paper =
+      "REMUS 100 manoeuvring tests on Fossen's model (T. I. Fossen, Python Vehicle Simulator remus100.py, commit "
+      "c717e073d7a8; Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed., Wiley 2021, section 8.4.2) "
+      "with the speed calibration of B. Allen, W. S. Vorus, T. Prestero (2000), Propulsion system performance "
+      "enhancements on REMUS AUVs, OCEANS 2000, doi:10.1109/OCEANS.2000.882209";
+  out.summary_md =
+      "The standard manoeuvring tests (steady speed at full propulsion, turning circle at full rudder, horizontal "
+      "zig-zag full rudder / 20 deg and / 10 deg, vertical zig-zag full stern planes / 10 deg; ITTC 7.5-04-02-01) "
+      "on three models of the REMUS 100: the constant-coefficient hull with a generalized force (`remus100`), "
+      "Fossen's full hull terms with the same generalized force (`remus100_full`), and the full hull with its "
+      "propeller and fins through the allocation (`remus100_fins`, Fossen's reference model). The published "
+      "number is the steady speed of 2.5 m/s at 1525 rpm; the other checks compare the simulation with the "
+      "models' own equations evaluated independently.";
+
+  const double sw20 = 20.0 * kPi / 180.0, sw10 = 10.0 * kPi / 180.0;
+  std::vector<VehicleResults> res;
+  for (const Vehicle& v : Vehicles()) {
+    if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << v.name << "\n";
+    const std::vector<std::string> set = {"vehicle=" + v.name};
+    VehicleResults r;
+    {
+      const CaseRuns c = RunCase(ctx, v.name + "_straight", LoadStudyScenario(kStudy, "straight.yaml", set));
+      CountRuns(c, &out);
+      const sim::Log& log = Only(c).log;
+      const std::vector<double> U = Speed(log);
+      const auto& t = log.column("t");
+      double s = 0.0;
+      int n = 0;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        if (t[k] >= t.back() - kSteadyWindow) {
+          s += U[k];
+          ++n;
+        }
+      }
+      r.steady_speed = s / n;
+      r.balance_speed = BalanceSpeed(v);
+      r.t95 = std::nan("");
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        if (U[k] >= 0.95 * r.steady_speed) {
+          r.t95 = t[k];
+          break;
+        }
+      }
+    }
+    {
+      const CaseRuns c = RunCase(ctx, v.name + "_turning", LoadStudyScenario(kStudy, "turning.yaml", set));
+      CountRuns(c, &out);
+      const sim::Log& log = Only(c).log;
+      r.turn = metrics::MeasureTurningCircle(log.column("t"), log.column("x"), log.column("y"), log.column("psi"),
+                                             Speed(log), log.column("r"), kTurnExecute, kTurnSteady);
+      if (v.fins) {
+        const auto& t = log.column("t");
+        const auto& u = log.column("u");
+        const auto& vv = log.column("v");
+        const auto& N = log.column("tau.N");
+        double s = 0.0;
+        int n = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+          if (t[k] < t.back() - kTurnSteady) continue;
+          const double Urh2 = u[k] * u[k] + vv[k] * vv[k];
+          const double formula = kXr * 0.5 * kRho * Urh2 * kFinArea * kClRudder * kDeltaMax;
+          s += std::abs(N[k]) / formula;
+          ++n;
+        }
+        r.fin_moment_ratio = s / n;
+      }
+    }
+    auto zigzag = [&](const std::string& file, const std::string& name, std::vector<std::string> sets, double sw) {
+      sets.insert(sets.begin(), "vehicle=" + v.name);
+      const CaseRuns c = RunCase(ctx, v.name + "_" + name, LoadStudyScenario(kStudy, file, sets));
+      CountRuns(c, &out);
+      const sim::Log& log = Only(c).log;
+      return metrics::MeasureZigZag(log.column("t"), log.column("tel.zigzag.deviation"), log.column("tel.zigzag.sign"),
+                                    sw);
+    };
+    r.zz20 = zigzag("zigzag.yaml", "zigzag20", {}, sw20);
+    r.zz10 = zigzag("zigzag.yaml", "zigzag10", {"controllers[0].switch_angle=" + FormatNumber(sw10, 17)}, sw10);
+    r.vzz = zigzag("vertical_zigzag.yaml", "vertical_zigzag", {}, sw10);
+    res.push_back(r);
+  }
+
+  // ---- checks ----
+  const std::size_t kFins = 2;
+  {
+    Check c;
+    c.name = "steady_speed_at_1525_rpm";
+    c.description = "steady speed of remus100_fins at full propulsion (n_max = 1525 rpm), fins at zero, mean over the last 20 s";
+    c.paper_value = kPublishedSpeed;
+    c.paper_text = "2.5 m/s at 1525 rpm (Allen et al. 2000, the calibration point of PVS remus100.py)";
+    c.ours = res[kFins].steady_speed;
+    c.unit = "m/s";
+    c.tolerance = "|ours - 2.5| <= 0.125 m/s (5 %)";
+    c.pass = std::abs(c.ours - kPublishedSpeed) <= kSpeedTolerance;
+    c.note = "the thrust falls with the advance ratio (linearized K_T(J)); the hull drag is 1/2 rho S CD_0 U^2 plus the faded D11";
+    out.checks.push_back(c);
+  }
+  {
+    double worst = 0.0;
+    std::ostringstream note;
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      const double dev = 100.0 * std::abs(res[i].steady_speed - res[i].balance_speed) / res[i].balance_speed;
+      worst = std::max(worst, dev);
+      note << Vehicles()[i].name << ": simulated " << Num(res[i].steady_speed, 5) << ", balance " << Num(res[i].balance_speed, 5)
+           << " m/s; ";
+    }
+    Check c;
+    c.name = "steady_speed_matches_force_balance";
+    c.description =
+        "largest relative difference, over the three models, between the simulated steady speed and the root of the "
+        "surge balance thrust(U) = drag(U) computed from the published formulas";
+    c.paper_text = "the models' own equations (PVS remus100.py), evaluated independently of the simulator";
+    c.ours = worst;
+    c.unit = "%";
+    c.tolerance = "<= 0.2 %";
+    c.pass = worst <= kBalanceTolerance;
+    c.note = note.str();
+    out.checks.push_back(c);
+  }
+  {
+    Check c;
+    c.name = "fin_moment_follows_speed_squared";
+    c.description =
+        "remus100_fins in the steady turn at full rudder: mean of |N| / (|x_r| 1/2 rho U_rh^2 A_r CL_delta_r delta_max) "
+        "with U_rh^2 = u^2 + v^2 from the log";
+    c.paper_text = "PVS rudder force Y_r = -1/2 rho U_rh^2 A_r CL_delta_r delta_r, N = x_r Y_r, |delta_r| <= 15 deg";
+    c.ours = 100.0 * std::abs(res[kFins].fin_moment_ratio - 1.0);
+    c.unit = "% off";
+    c.tolerance = "<= 1 %";
+    c.pass = c.ours <= kMomentTolerance;
+    c.note = "the generalized-force models keep the 2.5 m/s moment (4.466 N m) at every speed";
+    out.checks.push_back(c);
+  }
+
+  // ---- tables ----
+  std::ostringstream body;
+  body << "## Results\n\n";
+  output::TextTable t({"measure", Vehicles()[0].name, Vehicles()[1].name, Vehicles()[2].name});
+  auto row = [&](const std::string& what, auto get, int digits = 4) {
+    std::vector<std::string> cells = {what};
+    for (const auto& r : res) cells.push_back(Num(get(r), digits));
+    t.AddRow(cells);
+  };
+  row("steady speed, m/s", [](const VehicleResults& r) { return r.steady_speed; }, 5);
+  row("surge-balance root, m/s", [](const VehicleResults& r) { return r.balance_speed; }, 5);
+  row("time to 95 % of it from rest, s", [](const VehicleResults& r) { return r.t95; });
+  row("turn: approach speed, m/s", [](const VehicleResults& r) { return r.turn.approach_speed; });
+  row("turn: advance, m", [](const VehicleResults& r) { return r.turn.advance; });
+  row("turn: transfer, m", [](const VehicleResults& r) { return r.turn.transfer; });
+  row("turn: tactical diameter, m", [](const VehicleResults& r) { return r.turn.tactical_diameter; });
+  row("turn: steady radius, m", [](const VehicleResults& r) { return r.turn.steady_radius; });
+  row("turn: steady yaw rate, deg/s", [](const VehicleResults& r) { return r.turn.steady_yaw_rate * 180.0 / kPi; });
+  row("turn: speed loss, %", [](const VehicleResults& r) { return 100.0 * r.turn.speed_loss; });
+  row("zig-zag full/20: 1st overshoot, deg", [](const VehicleResults& r) { return r.zz20.first_overshoot * 180.0 / kPi; });
+  row("zig-zag full/20: 2nd overshoot, deg", [](const VehicleResults& r) { return r.zz20.second_overshoot * 180.0 / kPi; });
+  row("zig-zag full/20: period, s", [](const VehicleResults& r) { return r.zz20.period; });
+  row("zig-zag full/20: time to 1st switch, s", [](const VehicleResults& r) { return r.zz20.time_to_first_switch; });
+  row("zig-zag full/10: 1st overshoot, deg", [](const VehicleResults& r) { return r.zz10.first_overshoot * 180.0 / kPi; });
+  row("zig-zag full/10: 2nd overshoot, deg", [](const VehicleResults& r) { return r.zz10.second_overshoot * 180.0 / kPi; });
+  row("zig-zag full/10: period, s", [](const VehicleResults& r) { return r.zz10.period; });
+  row("vertical zig-zag full/10: 1st overshoot, deg", [](const VehicleResults& r) { return r.vzz.first_overshoot * 180.0 / kPi; });
+  row("vertical zig-zag full/10: 2nd overshoot, deg", [](const VehicleResults& r) { return r.vzz.second_overshoot * 180.0 / kPi; });
+  row("vertical zig-zag full/10: period, s", [](const VehicleResults& r) { return r.vzz.period; });
+  body << t.Markdown() << "\n";
+  body << "Definitions: docs/metrics.md, \"Manoeuvring tests\". Full rudder is 15 deg on remus100_fins and the "
+          "constant 4.466 N m yaw moment (the 15 deg moment at 2.5 m/s) on the generalized-force models; full stern "
+          "planes 15 deg and 6.252 N m.\n";
+  out.body_md = body.str();
+
+  output::Json d = output::Json::Object();
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    const VehicleResults& r = res[i];
+    output::Json j = output::Json::Object();
+    j.Set("steady_speed", r.steady_speed);
+    j.Set("balance_speed", r.balance_speed);
+    j.Set("t95", r.t95);
+    j.Set("advance", r.turn.advance);
+    j.Set("transfer", r.turn.transfer);
+    j.Set("tactical_diameter", r.turn.tactical_diameter);
+    j.Set("steady_radius", r.turn.steady_radius);
+    j.Set("speed_loss", r.turn.speed_loss);
+    const double deg = 180.0 / kPi;
+    j.Set("zigzag20_overshoots_deg", output::Json::Array(std::vector<double>{r.zz20.first_overshoot * deg, r.zz20.second_overshoot * deg}));
+    j.Set("zigzag10_overshoots_deg", output::Json::Array(std::vector<double>{r.zz10.first_overshoot * deg, r.zz10.second_overshoot * deg}));
+    j.Set("vertical_zigzag_overshoots_deg", output::Json::Array(std::vector<double>{r.vzz.first_overshoot * deg, r.vzz.second_overshoot * deg}));
+    if (std::isfinite(r.fin_moment_ratio)) j.Set("fin_moment_ratio", r.fin_moment_ratio);
+    d.Set(Vehicles()[i].name, j);
+  }
+  out.details = d;
+  return out;
+}
+
+}  // namespace uvtrack::study::internal
