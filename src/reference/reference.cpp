@@ -86,7 +86,17 @@ ReferenceGenerator::ReferenceGenerator(std::shared_ptr<const Trajectory> single,
                                        Vector3 fixed_attitude)
     : ReferenceGenerator(std::vector<Stage>{Stage{std::move(single), 1e300, 0.0, 0.0, false}}, mode, fixed_attitude) {}
 
+ReferenceGenerator::ReferenceGenerator(std::shared_ptr<const Guidance> guidance)
+    : guidance_(std::move(guidance)), mode_(AttitudeMode::kTrajectory), fixed_attitude_(Vector3::Zero()) {
+  if (!guidance_) throw Error("reference: the guidance is null");
+}
+
 void ReferenceGenerator::Update(double t, const Vector3& p_N, ReferenceState* s) const {
+  if (guidance_) {
+    guidance_->Update(t, p_N, &s->guidance);
+    s->stage = s->guidance.leg;
+    return;
+  }
   while (s->stage + 1 < num_stages()) {
     const Stage& st = stages_[s->stage];
     const bool timed_out = t - s->stage_start >= st.end_time;
@@ -117,6 +127,10 @@ void ReferenceGenerator::Update(double t, const Vector3& p_N, ReferenceState* s)
 }
 
 void ReferenceGenerator::Sample(double t, const ReferenceState& s, ReferenceSample* out) const {
+  if (guidance_) {
+    guidance_->Sample(t, s.guidance, out);
+    return;
+  }
   const Stage& st = stages_[s.stage];
   TrajectoryPoint tp;
   st.trajectory->Evaluate(t - s.stage_start, &tp);

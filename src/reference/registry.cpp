@@ -203,6 +203,36 @@ struct Registration<VirtualVehicleSpec> {
   }
 };
 
+template <>
+struct Registration<SetpointFilterParams> {
+  static constexpr std::string_view kSummary =
+      "depth/heading/speed set points through a saturated third-order reference model (Fossen 2021 §12.1.1)";
+  static constexpr std::string_view kDoc = "docs/guidance.md";
+  static constexpr int kPositionOrder = 3;  // p[4] is not provided (setpoint_filter.hpp)
+  static std::shared_ptr<const Trajectory> Build(const SetpointFilterParams& p, const TrajectoryBuildContext&) {
+    return std::make_shared<SetpointFilter>(p);
+  }
+  static std::vector<TrajectoryExample> Examples() {
+    // A REMUS-style mission: cruise at 1.5 m/s, dive from 5 to 20 m at <= 0.5 m/s, turn to
+    // 1.2 rad at <= 0.1 rad/s, slow down to 1 m/s.
+    SetpointFilterParams dive;
+    dive.setpoints = {Setpoint{0.0, 5.0, 0.0, 1.5}, Setpoint{20.5, 20.0, std::nullopt, std::nullopt},
+                      Setpoint{60.3, std::nullopt, 1.2, std::nullopt}, Setpoint{110.9, std::nullopt, std::nullopt, 1.0}};
+    dive.depth = SetpointChannel{0.15, 1.0, 0.5, std::nullopt};
+    dive.heading = SetpointChannel{0.3, 0.9, 0.1, 0.05};
+    dive.speed = SetpointChannel{0.4, 1.0, std::nullopt, std::nullopt};
+    dive.duration = 160.0;
+    // Unsaturated, with a heading set point across +-pi (the filter turns through pi).
+    SetpointFilterParams wrap;
+    wrap.north = 10.0;
+    wrap.east = -5.0;
+    wrap.setpoints = {Setpoint{0.0, 2.0, 2.8, 0.5}, Setpoint{30.2, 4.0, -2.9, std::nullopt}};
+    wrap.duration = 90.0;
+    wrap.dt = 0.02;
+    return {{"setpoint_filter_dive_and_turn", dive}, {"setpoint_filter_heading_across_pi", wrap}};
+  }
+};
+
 // ---------------------------------------------------------------- the checks over the list
 
 using Table = registry::RegistryTable<Registration, TrajectorySpec>;
@@ -252,8 +282,24 @@ std::shared_ptr<const ReferenceGenerator> BuildReference(const ReferenceSpec& sp
     throw Error::ForKey("fixed_attitude", "pitch must be inside (-pi/2, pi/2)");
   }
   if (!spec.fixed_attitude.allFinite()) throw Error::ForKey("fixed_attitude", "must be finite (rad)");
-  if (spec.trajectory.has_value() == !spec.stages.empty()) {
-    throw Error::ForKey("", "give exactly one of 'trajectory' (a single trajectory) or 'stages' (a piecewise reference)");
+  const int given = (spec.trajectory ? 1 : 0) + (spec.stages.empty() ? 0 : 1) + (spec.guidance ? 1 : 0);
+  if (given != 1) {
+    throw Error::ForKey("", "give exactly one of 'trajectory' (a single trajectory), 'stages' (a piecewise reference) "
+                            "or 'guidance' (waypoint line-of-sight guidance)");
+  }
+  if (spec.guidance) {
+    if (spec.attitude != AttitudeMode::kTrajectory) {
+      throw Error::ForKey("attitude", "a guidance reference sets the attitude itself (heading and pitch commands): "
+                                      "leave 'attitude' at 'trajectory'");
+    }
+    std::shared_ptr<const Guidance> g;
+    try {
+      g = std::make_shared<Guidance>(*spec.guidance);
+    } catch (const Error& e) {
+      if (e.located()) throw;
+      throw Error::ForKey(e.key().empty() ? "guidance" : "guidance." + e.key(), e.message());
+    }
+    return std::make_shared<ReferenceGenerator>(std::move(g));
   }
   std::vector<Stage> stages;
   if (spec.trajectory) {

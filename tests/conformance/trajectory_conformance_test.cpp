@@ -363,6 +363,20 @@ std::vector<BadField> BadFields() {
     vv.motion.segments[1].yaw.sinusoids[0].omega = 0.0;
     v.push_back({"zero omega of an input", vv, "segments[1].yaw.sinusoids[0].omega"});
   }
+  {
+    auto f = ExampleParams<SetpointFilterParams>();
+    f.setpoints[2].time = f.setpoints[1].time;
+    v.push_back({"set-point times not increasing", f, "setpoints[2].time"});
+    f = ExampleParams<SetpointFilterParams>();
+    f.heading.omega = 0.0;
+    v.push_back({"zero natural frequency", f, "heading.omega"});
+    f = ExampleParams<SetpointFilterParams>();
+    f.depth.max_rate = -1.0;
+    v.push_back({"negative rate limit", f, "depth.max_rate"});
+    f = ExampleParams<SetpointFilterParams>();
+    f.setpoints[0].heading.reset();
+    v.push_back({"first set point without heading", f, "setpoints[0].heading"});
+  }
   return v;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uvtrack/common/serialize.hpp"
+#include "uvtrack/reference/guidance.hpp"
 #include "uvtrack/reference/trajectory.hpp"
 
 namespace uvtrack::reference {
@@ -65,6 +66,7 @@ struct ReferenceState {
   int stage = 0;
   double stage_start = 0.0;
   Vector3 offset = Vector3::Zero();  ///< added to the active stage's position (relative stages)
+  GuidanceState guidance;            ///< the guidance's state (a guidance reference only)
 };
 
 class ReferenceGenerator {
@@ -73,13 +75,20 @@ class ReferenceGenerator {
   explicit ReferenceGenerator(std::shared_ptr<const Trajectory> single, AttitudeMode mode = AttitudeMode::kTrajectory,
                               Vector3 fixed_attitude = Vector3::Zero());
 
+  /// A closed-loop guidance reference (guidance.hpp): Update advances the guidance with the
+  /// measured position, Sample gives its commands; `stage` is the active leg.
+  explicit ReferenceGenerator(std::shared_ptr<const Guidance> guidance);
+
   ReferenceState CreateState() const { return {}; }
   /// Advances stage switching given the measured position (called by the simulator each step).
   void Update(double t, const Vector3& p_N, ReferenceState* s) const;
   /// Samples the reference at t for the state's active stage. Allocation free.
   void Sample(double t, const ReferenceState& s, ReferenceSample* out) const;
 
-  int num_stages() const { return static_cast<int>(stages_.size()); }
+  /// The stages, or a guidance's legs.
+  int num_stages() const { return guidance_ ? guidance_->num_legs() : static_cast<int>(stages_.size()); }
+  /// The guidance of a guidance reference, else null.
+  const Guidance* guidance() const { return guidance_.get(); }
   /// Smallest Trajectory::horizon() over the stages (in each stage's local time, which never
   /// exceeds the run time): a run no longer than this never leaves any stage's horizon.
   double horizon() const {
@@ -90,6 +99,7 @@ class ReferenceGenerator {
 
  private:
   std::vector<Stage> stages_;
+  std::shared_ptr<const Guidance> guidance_;
   AttitudeMode mode_;
   Vector3 fixed_attitude_;
 };

@@ -27,6 +27,7 @@
 #include "uvtrack/common/serialize.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 #include "uvtrack/reference/reference.hpp"
+#include "uvtrack/reference/setpoint_filter.hpp"
 #include "uvtrack/reference/trajectories.hpp"
 #include "uvtrack/reference/trajectory.hpp"
 #include "uvtrack/reference/virtual_vehicle.hpp"
@@ -47,7 +48,8 @@ struct UnregisteredTrajectoryProbe {
 
 /// Every registered trajectory type, as the struct its configuration is read into.
 using TrajectorySpec = std::variant<SumOfSinusoidsParams, HelixParams, CosinePathParams, StraightLineParams,
-                                    ConstantParams, VirtualVehicleSpec UVTRACK_TRAJECTORY_PROBE_ALTERNATIVE>;
+                                    ConstantParams, VirtualVehicleSpec,
+                                    SetpointFilterParams UVTRACK_TRAJECTORY_PROBE_ALTERNATIVE>;
 
 /// What a trajectory is built with besides its spec.
 struct TrajectoryBuildContext {
@@ -109,12 +111,14 @@ struct StageSpec {
 };
 
 /// The reference generator as configured (scenario key `reference`): the attitude rule and
-/// exactly one of a single trajectory or a list of stages.
+/// exactly one of a single trajectory, a list of stages or a waypoint guidance (guidance.hpp,
+/// docs/guidance.md; it sets the attitude itself, so `attitude` must stay `trajectory`).
 struct ReferenceSpec {
   AttitudeMode attitude = AttitudeMode::kTrajectory;
   Vector3 fixed_attitude = Vector3::Zero();  ///< (phi, theta, psi), rad; used by AttitudeMode::kFixed
   std::optional<TrajectorySpec> trajectory;
   std::vector<StageSpec> stages;
+  std::optional<GuidanceSpec> guidance;
 
   template <class A>
   void Serialize(A* a) {
@@ -122,12 +126,13 @@ struct ReferenceSpec {
     a->Visit("fixed_attitude", &fixed_attitude);
     a->Visit("trajectory", &trajectory);
     a->Visit("stages", &stages);
+    a->Visit("guidance", &guidance);
   }
 };
 
 /// Validates the spec and builds its trajectories and the generator. Throws uvtrack::Error with
-/// key() relative to the spec ("fixed_attitude", "trajectory.radius", "stages[1].end_time", "" for
-/// the trajectory-or-stages choice).
+/// key() relative to the spec ("fixed_attitude", "trajectory.radius", "stages[1].end_time",
+/// "guidance.lookahead", "" for the trajectory-stages-or-guidance choice).
 std::shared_ptr<const ReferenceGenerator> BuildReference(const ReferenceSpec& spec, const TrajectoryBuildContext& ctx);
 
 }  // namespace uvtrack::reference
