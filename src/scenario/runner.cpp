@@ -12,6 +12,7 @@
 
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
+#include "uvtrack/metrics/path_metrics.hpp"
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/plot_thinning.hpp"
@@ -131,10 +132,28 @@ metrics::MetricOptions ScenarioMetricOptions(const Scenario& s) {
   mo.settling_band = w.settling_band;
   return mo;
 }
+
+/// The path metrics' options of a guidance scenario (docs/metrics.md "Path-following metrics").
+metrics::PathMetricOptions ScenarioPathOptions(const Scenario& s) {
+  metrics::PathMetricOptions po;
+  po.window = ScenarioMetricOptions(s).window;
+  po.speed = s.reference().guidance()->spec().speed;
+  return po;
+}
+
+/// The standard set followed by the path metrics when the reference is a guidance.
+metrics::MetricSet WithPathMetrics(const Scenario& s, metrics::MetricSet m, const metrics::MetricSet& path) {
+  if (s.reference().guidance()) m.metrics.insert(m.metrics.end(), path.metrics.begin(), path.metrics.end());
+  return m;
+}
 }  // namespace
 
 metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log) {
-  return metrics::ComputeStandardMetrics(log, ScenarioMetricOptions(s));
+  metrics::MetricSet m = metrics::ComputeStandardMetrics(log, ScenarioMetricOptions(s));
+  if (const reference::Guidance* g = s.reference().guidance()) {
+    m = WithPathMetrics(s, std::move(m), metrics::ComputePathMetrics(log, g->waypoints(), ScenarioPathOptions(s)));
+  }
+  return m;
 }
 
 namespace {
@@ -186,7 +205,8 @@ class RunOutputSink final : public sim::LogSink {
  public:
   RunOutputSink(const Scenario& s, fs::path csv, fs::path out_dir, std::size_t max_rows, double log_period,
                 std::size_t plot_points)
-      : options_(ScenarioMetricOptions(s)),
+      : scenario_(s),
+        options_(ScenarioMetricOptions(s)),
         csv_path_(std::move(csv)),
         out_dir_(std::move(out_dir)),
         max_rows_(max_rows),
@@ -199,6 +219,10 @@ class RunOutputSink final : public sim::LogSink {
         csv_ = std::make_unique<output::LogCsvWriter>(rows, csv_path_);
         try {
           metrics_ = std::make_unique<metrics::StandardMetricsAccumulator>(rows.names(), options_, kExactPercentile);
+          if (const reference::Guidance* g = scenario_.reference().guidance()) {
+            path_ = std::make_unique<metrics::PathMetricsAccumulator>(rows.names(), g->waypoints(),
+                                                                       ScenarioPathOptions(scenario_));
+          }
         } catch (const Error&) {
           metrics_error_ = std::current_exception();
         }
@@ -212,6 +236,7 @@ class RunOutputSink final : public sim::LogSink {
       if (metrics_ && !metrics_error_) {
         try {
           metrics_->Add(rows);
+          if (path_) path_->Add(rows);
         } catch (const Error&) {
           metrics_error_ = std::current_exception();
         }
@@ -233,7 +258,7 @@ class RunOutputSink final : public sim::LogSink {
     return MetricsOfRun(r.status, [&]() -> metrics::MetricSet {
       if (metrics_error_) std::rethrow_exception(metrics_error_);
       if (!metrics_ || metrics_->rows_seen() < 2) return {};
-      return metrics_->Finish();
+      return WithPathMetrics(scenario_, metrics_->Finish(), path_ ? path_->Finish() : metrics::MetricSet{});
     });
   }
   sim::Log TakePlotLog() { return thinner_.Finish(); }
@@ -259,6 +284,7 @@ class RunOutputSink final : public sim::LogSink {
                 ") or shorten simulation.duration, or write the results to a larger disk");
   }
 
+  const Scenario& scenario_;
   metrics::MetricOptions options_;
   fs::path csv_path_;
   fs::path out_dir_;
@@ -267,6 +293,7 @@ class RunOutputSink final : public sim::LogSink {
   output::StreamingPlotThinner thinner_;
   std::unique_ptr<output::LogCsvWriter> csv_;
   std::unique_ptr<metrics::StandardMetricsAccumulator> metrics_;
+  std::unique_ptr<metrics::PathMetricsAccumulator> path_;
   std::exception_ptr error_, metrics_error_;
   bool first_chunk_ = true;
 };
