@@ -208,7 +208,7 @@ struct Registration<SetpointFilterParams> {
   static constexpr std::string_view kSummary =
       "depth/heading/speed set points through a saturated third-order reference model (Fossen 2021 §12.1.1)";
   static constexpr std::string_view kDoc = "docs/guidance.md";
-  static constexpr int kPositionOrder = 3;  // p[4] is not provided (setpoint_filter.hpp)
+  static constexpr int kPositionOrder = 2;  // p[3], p[4] are not provided (setpoint_filter.cpp)
   static std::shared_ptr<const Trajectory> Build(const SetpointFilterParams& p, const TrajectoryBuildContext&) {
     return std::make_shared<SetpointFilter>(p);
   }

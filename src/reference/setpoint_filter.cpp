@@ -33,6 +33,12 @@ struct Model {
     if (lim && std::abs(v) >= *lim && a * v > 0.0) return 0.0;
     return a;
   }
+  /// The derivative of v' of channel c given the right-hand side d: the jerk, or 0 while v is
+  /// held at its limit (v' = 0 there).
+  double RateOfA(int c, const State& X, const State& d) const {
+    if (d[3 * c + 1] == 0.0 && X[3 * c + 2] != 0.0) return 0.0;
+    return d[3 * c + 2];
+  }
   /// Right-hand side F2-F4 for the set points r (depth, heading, speed).
   State Derivative(const State& X, const std::array<double, kChannels>& r) const {
     State d{};
@@ -109,21 +115,34 @@ SetpointFilter::SetpointFilter(SetpointFilterParams params) : params_(std::move(
   X[9] = p.north;
   X[10] = p.east;
   m.Clamp(&X);
-  const auto store = [&](double t, const State& S, const std::array<double, kChannels>& rr) {
+  // Node data: value and derivatives 1..3 of each signal; the third derivative (jerk) jumps at a
+  // set-point time, so a node stores it under the set point before (left) and after (right).
+  const auto derivs = [&](const State& S, const std::array<double, kChannels>& rr) {
     const State d = m.Derivative(S, rr);
-    std::array<std::array<double, 3>, kNumSignals> n{};
-    n[kDepth] = {S[0], S[1], d[1]};
-    n[kHeading] = {S[3], S[4], d[4]};
-    n[kSpeed] = {S[6], S[7], d[7]};
-    const double psi = S[3], U = S[6], psid = S[4], Ud = d[7];
-    n[kNorth] = {S[9], U * std::cos(psi), Ud * std::cos(psi) - U * std::sin(psi) * psid};
-    n[kEast] = {S[10], U * std::sin(psi), Ud * std::sin(psi) + U * std::cos(psi) * psid};
+    std::array<std::array<double, 4>, kNumSignals> n{};
+    n[kDepth] = {S[0], S[1], d[1], m.RateOfA(0, S, d)};
+    n[kHeading] = {S[3], S[4], d[4], m.RateOfA(1, S, d)};
+    n[kSpeed] = {S[6], S[7], d[7], m.RateOfA(2, S, d)};
+    // n' = U cos psi, e' = U sin psi and their derivatives (U1 = v and U2 = a_eff of the speed
+    // channel, p1 = v and p2 = a_eff of the heading channel).
+    const double psi = S[3], p1 = S[4], p2 = d[4], U = S[6], U1 = S[7], U2 = d[7];
+    const double c = std::cos(psi), sn = std::sin(psi);
+    n[kNorth] = {S[9], U * c, U1 * c - U * sn * p1, U2 * c - 2.0 * U1 * sn * p1 - U * c * p1 * p1 - U * sn * p2};
+    n[kEast] = {S[10], U * sn, U1 * sn + U * c * p1, U2 * sn + 2.0 * U1 * c * p1 - U * sn * p1 * p1 + U * c * p2};
+    return n;
+  };
+  const auto store = [&](double t, const State& S, const std::array<double, kChannels>& left,
+                         const std::array<double, kChannels>& right) {
+    const auto l = derivs(S, left);
+    const auto r = derivs(S, right);
+    std::array<std::array<double, 5>, kNumSignals> n{};
+    for (std::size_t k = 0; k < kNumSignals; ++k) n[k] = {r[k][0], r[k][1], r[k][2], l[k][3], r[k][3]};
     t_.push_back(t);
     node_.push_back(n);
   };
   std::size_t seg = 0;
   double t = 0.0;
-  store(t, X, r[0]);
+  store(t, X, r[0], r[0]);
   while (t < p.duration - 1e-12) {
     while (seg + 1 < p.setpoints.size() && p.setpoints[seg + 1].time <= t + 1e-12) ++seg;
     double t_next = std::min(p.duration, (std::floor(t / p.dt + 1e-9) + 1.0) * p.dt);
@@ -141,11 +160,9 @@ SetpointFilter::SetpointFilter(SetpointFilterParams params) : params_(std::move(
       if (!std::isfinite(v)) throw Error::ForKey("setpoints", "the filter state became non-finite");
     }
     t = t_next;
-    // The node at a set-point time stores the derivatives under the new set point's segment only
-    // for the jerk, which is not stored: x, v, a_eff are continuous there.
     std::size_t seg_at = seg;
     while (seg_at + 1 < p.setpoints.size() && p.setpoints[seg_at + 1].time <= t + 1e-12) ++seg_at;
-    store(t, X, r[seg_at]);
+    store(t, X, r[seg], r[seg_at]);
   }
 }
 
@@ -168,24 +185,34 @@ std::array<double, 4> SetpointFilter::SignalAt(int sig, double t) const {
   const double t0 = t_[i], h = t_[i + 1] - t0;
   const auto& a = node_[i][static_cast<std::size_t>(sig)];
   const auto& b = node_[i + 1][static_cast<std::size_t>(sig)];
-  // Quintic Hermite in s = (t - t0) / h: c0..c5 from the end values and derivatives.
-  const double c0 = a[0], c1 = h * a[1], c2 = 0.5 * h * h * a[2];
-  const double P = b[0] - (c0 + c1 + c2), V = h * b[1] - (c1 + 2.0 * c2), A = h * h * b[2] - 2.0 * c2;
-  const double c3 = 10.0 * P - 4.0 * V + 0.5 * A;
-  const double c4 = -15.0 * P + 7.0 * V - A;
-  const double c5 = 6.0 * P - 3.0 * V + 0.5 * A;
+  // Septic Hermite in s = (t - t0) / h through value and derivatives 1..3 at both nodes (the
+  // jerk of node i after it, of node i + 1 before it): c0..c3 from the start, c4..c7 from the end.
+  const double h2 = h * h, h3 = h2 * h;
+  const double c0 = a[0], c1 = h * a[1], c2 = 0.5 * h2 * a[2], c3 = h3 * a[4] / 6.0;
+  const double P = b[0] - (c0 + c1 + c2 + c3);
+  const double V = h * b[1] - (c1 + 2.0 * c2 + 3.0 * c3);
+  const double A = h2 * b[2] - (2.0 * c2 + 6.0 * c3);
+  const double J = h3 * b[3] - 6.0 * c3;
+  const double c4 = 35.0 * P - 15.0 * V + 2.5 * A - J / 6.0;
+  const double c5 = -84.0 * P + 39.0 * V - 7.0 * A + 0.5 * J;
+  const double c6 = 70.0 * P - 34.0 * V + 6.5 * A - 0.5 * J;
+  const double c7 = -20.0 * P + 10.0 * V - 2.0 * A + J / 6.0;
   const double s = (t - t0) / h;
-  const double f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))));
-  const double fs = c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)));
-  const double fss = 2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5));
-  const double fsss = 6.0 * c3 + s * (24.0 * c4 + s * 60.0 * c5);
-  out = {f, fs / h, fss / (h * h), fsss / (h * h * h)};
+  const double f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * (c5 + s * (c6 + s * c7))))));
+  const double fs = c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * (5.0 * c5 + s * (6.0 * c6 + s * 7.0 * c7)))));
+  const double fss = 2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * (20.0 * c5 + s * (30.0 * c6 + s * 42.0 * c7))));
+  const double fsss = 6.0 * c3 + s * (24.0 * c4 + s * (60.0 * c5 + s * (120.0 * c6 + s * 210.0 * c7)));
+  out = {f, fs / h, fss / h2, fsss / h3};
   return out;
 }
 
 void SetpointFilter::Evaluate(double t, TrajectoryPoint* out) const {
   const auto n = SignalAt(kNorth, t), e = SignalAt(kEast, t), z = SignalAt(kDepth, t), psi = SignalAt(kHeading, t);
-  for (int k = 0; k < 4; ++k) out->p[static_cast<std::size_t>(k)] = Vector3(n[k], e[k], z[k]);
+  // Position derivatives 0..2 only: the interpolant's third derivative carries the integrator's
+  // local error amplified by 1/dt^3 (up to 1e-7 m/s^3 off its own finite difference, seen in the
+  // conformance battery), so p[3] and p[4] are not provided (zero).
+  for (int k = 0; k < 3; ++k) out->p[static_cast<std::size_t>(k)] = Vector3(n[k], e[k], z[k]);
+  out->p[3].setZero();
   out->p[4].setZero();
   for (int k = 0; k < 3; ++k) out->att[static_cast<std::size_t>(k)] = Vector3(0.0, 0.0, psi[k]);
   out->has_attitude = true;

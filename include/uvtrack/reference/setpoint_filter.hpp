@@ -16,8 +16,10 @@
 // The filter is integrated ONCE at construction over the horizon `duration` (classical RK4 on a
 // uniform grid of step dt, steps split at set-point times, the saturation applied after each
 // step), so Evaluate(t) is pure in t; between grid nodes every signal (n, e, z, psi) is the
-// quintic Hermite polynomial through its value, first and second derivative at the two nodes, and
-// Evaluate returns that polynomial's derivatives 0..3 (position_order 3, p[4] = 0). Attitude:
+// septic Hermite polynomial through its value and first three derivatives (from F2-F4) at the
+// two nodes, and Evaluate returns that polynomial's derivatives 0..2 (position_order 2: its third
+// derivative carries the integrator's local error amplified by 1/dt^3, so p[3] = p[4] = 0;
+// SignalAt gives derivatives 0..3 of the interpolant). Attitude:
 // (0, 0, psi) with its first two derivatives (psi continuous, not wrapped). Outside [0, duration]
 // the end state is extrapolated with its rates.
 #pragma once
@@ -112,8 +114,9 @@ class SetpointFilter final : public Trajectory {
  private:
   SetpointFilterParams params_;
   std::vector<double> t_;  ///< node times
-  /// Per node and signal: value, first and second derivative.
-  std::vector<std::array<std::array<double, 3>, kNumSignals>> node_;
+  /// Per node and signal: value, derivatives 1 and 2, the third derivative before and after the
+  /// node (they differ at a set-point time).
+  std::vector<std::array<std::array<double, 5>, kNumSignals>> node_;
 };
 
 }  // namespace uvtrack::reference
