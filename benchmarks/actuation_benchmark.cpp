@@ -10,7 +10,8 @@
 // Inputs: SetCommand alternates a feasible and a saturating command (half and three times the
 // example's pure-DOF limits tau_min/tau_max, 100 N or N m where a DOF is unlimited) so both
 // branches of every limiter run; Evaluate runs on a held saturating command with the actuator
-// states part-way to it. The fixed-vehicle BM_ActuationSetCommand/{generalized_force,thrusters}
+// states part-way to it. Both calls get the example's velocity nu_r (SetCommand as the sensed
+// velocity; zero except for fins_propeller, whose allocation depends on it). The fixed-vehicle BM_ActuationSetCommand/{generalized_force,thrusters}
 // of dynamics_benchmark.cpp stay as they were (their numbers are the history in README.md).
 #include <benchmark/benchmark.h>
 
@@ -43,7 +44,7 @@ void BM_ActuationSetCommand(benchmark::State& state, const actuation::ActuationE
   const Vector6 small = ScaledCommand(*act, 0.5), large = ScaledCommand(*act, 3.0);
   bool flip = false;
   for (auto _ : state) {
-    act->SetCommand(0.0, flip ? large : small, act_state.get());
+    act->SetCommand(0.0, flip ? large : small, e.nu_r, act_state.get());  // sensed = the example's velocity
     benchmark::DoNotOptimize(act_state.get());
     benchmark::ClobberMemory();
     flip = !flip;
@@ -54,7 +55,7 @@ void BM_ActuationSetCommand(benchmark::State& state, const actuation::ActuationE
 void BM_ActuationEvaluate(benchmark::State& state, const actuation::ActuationExample& e) {
   const auto act = actuation::BuildActuation(e.spec, {.control_period = e.control_period});
   auto act_state = act->CreateState();
-  act->SetCommand(0.0, ScaledCommand(*act, 3.0), act_state.get());
+  act->SetCommand(0.0, ScaledCommand(*act, 3.0), e.nu_r, act_state.get());
   const int n = act->num_states();
   std::vector<double> x(static_cast<std::size_t>(n) + 1, 0.0), xdot(x.size(), 0.0);
   std::vector<double> channels(act->channel_names().size(), 0.0);
@@ -62,10 +63,12 @@ void BM_ActuationEvaluate(benchmark::State& state, const actuation::ActuationExa
   if (n > 0) {
     act->InitialStates(x.data());
     Vector6 tau;
-    act->Evaluate(x.data(), *act_state, Vector6::Zero(), xdot.data(), &tau, nullptr);
+    act->Evaluate(x.data(), *act_state, e.nu_r, xdot.data(), &tau, nullptr);
     for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] += 0.5 * 0.05 * xdot[static_cast<std::size_t>(i)];
   }
-  const Vector6 nu_r = (Vector6() << 0.3, -0.1, 0.05, 0.02, -0.03, 0.1).finished();
+  // The example's velocity (zero, or the fins' design speed) plus a small manoeuvre; the
+  // speed-independent types ignore nu_r.
+  const Vector6 nu_r = e.nu_r + (Vector6() << 0.3, -0.1, 0.05, 0.02, -0.03, 0.1).finished();
   Vector6 tau;
   for (auto _ : state) {
     act->Evaluate(x.data(), *act_state, nu_r, xdot.data(), &tau, channels.data());

@@ -72,7 +72,7 @@ struct RovPlant {
     act_state = act->CreateState();
     env_state = plant->environment().CreateState(1);
     const OperatingPoint op = TypicalPoint(false);
-    act->SetCommand(0.0, op.tau, act_state.get());
+    act->SetCommand(0.0, op.tau, op.nu, act_state.get());
     x = PlantState(*plant, Vector3(1.0, -2.0, 3.0), Vector3(0.05, -0.1, 0.8), op.nu);
   }
 };
@@ -132,7 +132,7 @@ void BM_ActuationSetCommand(benchmark::State& state, bool thrusters) {
   tau_large << 150.0, 90.0, -140.0, 8.0, 6.0, -12.0;
   bool flip = false;
   for (auto _ : state) {
-    act->SetCommand(0.0, flip ? tau_large : tau_small, act_state.get());
+    act->SetCommand(0.0, flip ? tau_large : tau_small, Vector6::Zero(), act_state.get());
     benchmark::DoNotOptimize(act_state.get());
     benchmark::ClobberMemory();
     flip = !flip;

@@ -104,7 +104,7 @@ GeneralizedForceActuation::GeneralizedForceActuation(GeneralizedForceParams p, d
 
 std::unique_ptr<ActuationState> GeneralizedForceActuation::CreateState() const { return std::make_unique<GfState>(); }
 
-void GeneralizedForceActuation::SetCommand(double, const Vector6& tau_cmd, ActuationState* state) const {
+void GeneralizedForceActuation::SetCommand(double, const Vector6& tau_cmd, const Vector6&, ActuationState* state) const {
   auto* s = static_cast<GfState*>(state);
   bool sat = false;
   for (int i = 0; i < 6; ++i) {

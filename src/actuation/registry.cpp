@@ -6,6 +6,7 @@
 #include "uvtrack/actuation/registry.hpp"
 
 #include <array>
+#include <cmath>
 #include <type_traits>
 
 namespace uvtrack::actuation {
@@ -128,6 +129,94 @@ struct Registration<ThrusterParams> {
             {"rexrov", rexrov, "rexrov", true},
             {"jhu_rov_thrusters", jhu, "jhu_rov"},
             {"jhu_rov_thrusters_real", jhu_real, "jhu_rov"}};
+  }
+};
+
+template <>
+struct Registration<FinsPropellerSpec> {
+  static constexpr std::string_view kSummary =
+      "stern propeller (Wageningen-fit K_T/K_Q line, first-order speed lag) and individual control fins "
+      "(lift/drag, servo lag, stall), speed-dependent allocation, design-speed constraint set";
+  static constexpr std::string_view kDoc = "docs/actuation.md";
+  static std::shared_ptr<const Actuation> Build(const FinsPropellerSpec& s, const ActuationBuildContext&) {
+    return std::make_shared<FinsPropellerActuation>(s);
+  }
+  static std::vector<ActuationExample> Examples() {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    // REMUS 100 after T. I. Fossen, Python Vehicle Simulator, vehicles/remus100.py, commit
+    // c717e073d7a8 (2025-05-13): vehicles/actuation/remus100_fins_cross.yaml. The rudder pair and
+    // the stern-plane pair are one fin each of twice the fin area on the x axis (PVS's form).
+    FinsPropellerSpec cross;
+    cross.density = 1026.0;
+    PropellerSpec& p = cross.propeller;
+    p.diameter = 0.14;
+    p.K_T0 = 0.4566;
+    p.K_Q0 = 0.0700;
+    p.K_Tmax = 0.1798;
+    p.K_Qmax = 0.0312;
+    p.J_max = 0.6632;
+    p.wake_fraction = 0.056;
+    p.thrust_deduction = 0.1;
+    p.n_max_rpm = 1525.0;
+    p.time_constant = 1.0;
+    p.roll_torque_factor = 0.1;
+    auto fin = [&](std::string name, Vector3 r, Vector3 s, double area, double cl) {
+      FinSpec f;
+      f.name = std::move(name);
+      f.position = r;
+      f.span_axis = s;
+      f.area = area;
+      f.lift_slope = cl;
+      f.max_angle = 15.0 * kDeg;
+      f.time_constant = 0.1;
+      return f;
+    };
+    const double s_fin = 0.00665;
+    cross.fins = {fin("rudder", {-0.8, 0.0, 0.0}, {0.0, 0.0, -1.0}, 2.0 * s_fin, 0.5),
+                  fin("stern_plane", {-0.8, 0.0, 0.0}, {0.0, 1.0, 0.0}, 2.0 * s_fin, 0.7)};
+    cross.layout = FinsPropellerSpec::Layout::kCross;
+    cross.inflow = FinsPropellerSpec::Inflow::kNone;
+    cross.force_directions = FinsPropellerSpec::ForceDirections::kBody;
+    cross.design_speed = 2.5;
+    cross.allocation_floor_speed = 0.5;
+
+    // The same propeller and fins with the fins' own flow (angle of attack, damping), flow-aligned
+    // forces and a 20 deg stall (an option check, not a published configuration).
+    FinsPropellerSpec local = cross;
+    local.inflow = FinsPropellerSpec::Inflow::kLocal;
+    local.force_directions = FinsPropellerSpec::ForceDirections::kFlow;
+    for (FinSpec& f : local.fins) f.stall_angle = 20.0 * kDeg;
+
+    // vehicles/actuation/remus100_fins_x.yaml: four independent fins in an X at 45 deg (ASSUMED
+    // geometry: the PVS fin area and x station, centre of pressure 0.1 m off the axis, the mean of
+    // PVS's two lift slopes), with assumed servo and propeller rate limits.
+    FinsPropellerSpec x = cross;
+    x.layout = FinsPropellerSpec::Layout::kX;
+    x.force_directions = FinsPropellerSpec::ForceDirections::kFlow;
+    x.propeller.rate_limit_rpm_per_s = 1000.0;
+    x.fins.clear();
+    const char* names[4] = {"fin_lower_stbd", "fin_lower_port", "fin_upper_port", "fin_upper_stbd"};
+    for (int i = 0; i < 4; ++i) {
+      const double phi = (45.0 + 90.0 * i) * kDeg;  // from +y towards +z (down)
+      const Vector3 radial(0.0, std::cos(phi), std::sin(phi));
+      FinSpec f = fin(names[i], Vector3(-0.8, 0.0, 0.0) + 0.1 * radial, radial, s_fin, 0.6);
+      f.stall_angle = 20.0 * kDeg;
+      f.rate_limit = 1.0;
+      x.fins.push_back(f);
+    }
+    auto example = [](std::string name, FinsPropellerSpec spec) {
+      ActuationExample e;
+      e.name = std::move(name);
+      e.spec = std::move(spec);
+      e.vehicle = "remus100";
+      e.vehicle_default = false;
+      e.control_period = 0.02;
+      e.nu_r = Vector6::Zero();
+      e.nu_r[0] = std::get<FinsPropellerSpec>(e.spec).design_speed;
+      return e;
+    };
+    return {example("remus100_fins_cross", cross), example("remus100_fins_x", x),
+            example("remus100_fins_cross_local_inflow", local)};
   }
 };
 

@@ -552,7 +552,7 @@ double ThrusterActuation::ReversalGate(double command, double threshold, int* di
   return *direction != 0 ? command : 0.0;
 }
 
-void ThrusterActuation::SetCommand(double, const Vector6& tau_cmd, ActuationState* state) const {
+void ThrusterActuation::SetCommand(double, const Vector6& tau_cmd, const Vector6&, ActuationState* state) const {
   auto* s = static_cast<ThrusterState*>(state);
   s->saturated = Allocate(tau_cmd, &s->f_cmd);
   const int n = num_thrusters();

@@ -266,7 +266,7 @@ void ReplayOnPlant(std::shared_ptr<const model::VehicleModel> vehicle, const Rec
   const std::unique_ptr<actuation::ActuationState> act = plant.actuation().CreateState();
   const environment::EnvironmentState env = plant.environment().CreateState(0);
   auto dynamics = [&](double t, const Eigen::VectorXd& x, const Vector6& u, Eigen::VectorXd* xdot) {
-    plant.actuation().SetCommand(t, u, act.get());
+    plant.actuation().SetCommand(t, u, x.segment<6>(sim::kStateVelocity), act.get());
     plant.Derivative(t, x, *act, env, xdot);
   };
   Integrate(dynamics, rec, opt, "", out);

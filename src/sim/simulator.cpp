@@ -371,7 +371,7 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
         result.reason = "controller output became NaN/Inf at t = " + std::to_string(t) + " s";
         break;
       }
-      act_model.SetCommand(t, out.tau, act_state.get());
+      act_model.SetCommand(t, out.tau, sensed.nu, act_state.get());  // what the vehicle knows
     }
 
     // ---- log ----

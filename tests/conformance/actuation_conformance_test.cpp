@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "test_utilities/alloc_counter.hpp"
+#include "uvtrack/actuation/fins_propeller.hpp"
 #include "uvtrack/actuation/generalized_force.hpp"
 #include "uvtrack/actuation/registry.hpp"
 #include "uvtrack/actuation/thrusters.hpp"
@@ -80,6 +81,9 @@ struct ActuationCase {
   /// False for thruster models whose steady state is not the command (shaft friction of one_state
   /// / two_state): the properties that need a held command to be reproduced are skipped.
   bool settles_on_command = true;
+  /// The relative velocity of every Evaluate (and the sensed velocity of every SetCommand): the
+  /// example's nu_r (zero for the speed-independent types, the design speed for fins_propeller).
+  Vector6 nu_r = Vector6::Zero();
 };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -200,10 +204,70 @@ ActuationCase FromThrusters(std::shared_ptr<const ThrusterActuation> a, double p
   return c;
 }
 
+// ---- fins and propeller ----
+
+ActuationCase FromFinsPropeller(std::shared_ptr<const FinsPropellerActuation> a, double period, const Vector6& nu_r) {
+  ActuationCase c;
+  c.period = period;
+  c.nu_r = nu_r;
+  const ActuationConstraints& k = a->constraints();
+  const FinsPropellerSpec& s = a->spec();
+  // The inputs (propeller thrust and torque, fin lifts and drags at the design flow): the box of
+  // constraints(), free to jump (the forces follow n and delta, whose steps are bounded below).
+  for (int i = 0; i < k.num_inputs(); ++i) {
+    c.channel_min.push_back(k.u_min[i]);
+    c.channel_max.push_back(k.u_max[i]);
+    c.channel_step_max.push_back(kInf);
+  }
+  // Propeller rpm and fin angles (deg): amplitude limits; a first-order lag moves at most
+  // 2 limit / T per second, a rate limit at most the rate.
+  const double n_max = s.propeller.n_max_rpm;
+  c.channel_min.push_back(-n_max);
+  c.channel_max.push_back(n_max);
+  c.channel_step_max.push_back(
+      std::min(2.0 * n_max / s.propeller.time_constant, s.propeller.rate_limit_rpm_per_s.value_or(kInf)) * period);
+  double settle = 40.0 * s.propeller.time_constant +
+                  (s.propeller.rate_limit_rpm_per_s ? 2.0 * n_max / *s.propeller.rate_limit_rpm_per_s : 0.0);
+  const double deg = 180.0 / 3.14159265358979323846;
+  for (const FinSpec& f : s.fins) {
+    c.channel_min.push_back(-f.max_angle * deg);
+    c.channel_max.push_back(f.max_angle * deg);
+    c.channel_step_max.push_back(std::min(2.0 * f.max_angle / f.time_constant, f.rate_limit.value_or(kInf)) * deg *
+                                 period);
+    settle = std::max(settle, 40.0 * f.time_constant + (f.rate_limit ? 2.0 * f.max_angle / *f.rate_limit : 0.0));
+  }
+  // The allocation residuals: no bound.
+  for (int j = 0; j < 6; ++j) {
+    c.channel_min.push_back(-kInf);
+    c.channel_max.push_back(kInf);
+    c.channel_step_max.push_back(kInf);
+  }
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> B = k.B;
+  const int m = k.num_inputs();
+  c.channels_to_tau = [B, m](const double* ch) {
+    Vector6 tau = Vector6::Zero();
+    for (int i = 0; i < m; ++i) tau += B.col(i) * ch[i];
+    return tau;
+  };
+  // A feasible tau is reproduced on the commanded DOFs; on the others (sway and heave always,
+  // roll for a cross layout) the force is the fins' / propeller's by-product of the commanded
+  // ones, which no allocation can choose: there the check is tau = B u (EveryAppliedForce...).
+  for (int j = 0; j < 6; ++j) {
+    if (a->actuated().has(j) && !a->commanded().has(j)) c.feasible_tolerance[j] = kInf;
+  }
+  c.settle_time = settle + 2 * period;
+  c.tau_limits_are_hard = false;   // the by-product DOFs have zero pure-DOF limits but receive force
+  c.allocation_is_exact = false;   // more inputs than commanded DOFs (lift and drag of each fin)
+  c.states_are_inputs = false;     // the states are n and delta, not forces
+  c.actuation = std::move(a);
+  return c;
+}
+
 /// The case of any built actuation (a registered type the suite does not know yet fails here).
-ActuationCase FromBuilt(const std::shared_ptr<const Actuation>& a, double period) {
+ActuationCase FromBuilt(const std::shared_ptr<const Actuation>& a, double period, const Vector6& nu_r) {
   if (auto gf = std::dynamic_pointer_cast<const GeneralizedForceActuation>(a)) return FromGeneralizedForce(gf);
   if (auto th = std::dynamic_pointer_cast<const ThrusterActuation>(a)) return FromThrusters(th, period);
+  if (auto fp = std::dynamic_pointer_cast<const FinsPropellerActuation>(a)) return FromFinsPropeller(fp, period, nu_r);
   ADD_FAILURE() << "actuation type '" << a->type() << "': teach FromBuilt() its channel limits";
   return {};
 }
@@ -290,7 +354,8 @@ struct CaseFactory {
   std::string name;
   ActuationSpec spec;
   double period = 0.01;
-  ActuationCase Make() const { return FromBuilt(BuildActuation(spec, {.control_period = period}), period); }
+  Vector6 nu_r = Vector6::Zero();
+  ActuationCase Make() const { return FromBuilt(BuildActuation(spec, {.control_period = period}), period, nu_r); }
 };
 
 void PrintTo(const CaseFactory& c, std::ostream* os) { *os << c.name; }
@@ -298,7 +363,7 @@ void PrintTo(const CaseFactory& c, std::ostream* os) { *os << c.name; }
 // ---- the case list: every registered example, then the synthetic layouts ----
 std::vector<CaseFactory> Cases() {
   std::vector<CaseFactory> cases;
-  for (const ActuationExample& e : ActuationExamples()) cases.push_back({e.name, e.spec, e.control_period});
+  for (const ActuationExample& e : ActuationExamples()) cases.push_back({e.name, e.spec, e.control_period, e.nu_r});
   cases.push_back({"synthetic_six_thruster_rov_weighted", SixThrusterRovWeighted()});
   cases.push_back({"synthetic_three_thruster_underactuated_deadband", ThreeThrusterUnderactuatedDeadband()});
   cases.push_back({"synthetic_six_thruster_rov_one_state", SixThrusterRovOneState()});
@@ -321,9 +386,10 @@ bool HasFiniteBound(const ActuationConstraints& c) {
 // every stage. All buffers are allocated in the constructor so the loop itself is heap-free.
 class Runner {
  public:
-  Runner(const Actuation& a, double period)
+  Runner(const Actuation& a, double period, const Vector6& nu_r = Vector6::Zero())
       : a_(a),
         period_(period),
+        nu_r_(nu_r),
         state_(a.CreateState()),
         n_(a.num_states()),
         x_(n_ + 1, 0.0),
@@ -335,7 +401,7 @@ class Runner {
   ActuationState& state() { return *state_; }
   const std::vector<double>& x() const { return x_; }
 
-  void Command(double t, const Vector6& tau) { a_.SetCommand(t, tau, state_.get()); }
+  void Command(double t, const Vector6& tau) { a_.SetCommand(t, tau, nu_r_, state_.get()); }
 
   void Advance() {
     const double h = period_ / kSubsteps;
@@ -345,13 +411,13 @@ class Runner {
     double* k3 = k2 + n_ + 1;
     double* k4 = k3 + n_ + 1;
     for (int s = 0; s < kSubsteps; ++s) {
-      a_.Evaluate(x_.data(), *state_, Vector6::Zero(), k1, &tau, nullptr);
+      a_.Evaluate(x_.data(), *state_, nu_r_, k1, &tau, nullptr);
       for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k1[i];
-      a_.Evaluate(tmp_.data(), *state_, Vector6::Zero(), k2, &tau, nullptr);
+      a_.Evaluate(tmp_.data(), *state_, nu_r_, k2, &tau, nullptr);
       for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k2[i];
-      a_.Evaluate(tmp_.data(), *state_, Vector6::Zero(), k3, &tau, nullptr);
+      a_.Evaluate(tmp_.data(), *state_, nu_r_, k3, &tau, nullptr);
       for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + h * k3[i];
-      a_.Evaluate(tmp_.data(), *state_, Vector6::Zero(), k4, &tau, nullptr);
+      a_.Evaluate(tmp_.data(), *state_, nu_r_, k4, &tau, nullptr);
       for (int i = 0; i < n_; ++i) x_[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     }
   }
@@ -361,12 +427,13 @@ class Runner {
 
   /// Applied tau and channel values at the current state.
   void Output(Vector6* tau, double* channels) {
-    a_.Evaluate(x_.data(), *state_, Vector6::Zero(), tmp_.data(), tau, channels);
+    a_.Evaluate(x_.data(), *state_, nu_r_, tmp_.data(), tau, channels);
   }
 
  private:
   const Actuation& a_;
   double period_;
+  Vector6 nu_r_;
   std::unique_ptr<ActuationState> state_;
   int n_;
   std::vector<double> x_, k_, tmp_;
@@ -406,7 +473,7 @@ TEST_P(ActuationConformance, InterfaceIsConsistent) {
   }
   for (const auto& name : a().channel_names()) EXPECT_FALSE(name.empty());
   // A fresh state applies no force; the initial states are inside the channel limits.
-  Runner r(a(), c_.period);
+  Runner r(a(), c_.period, c_.nu_r);
   Vector6 tau;
   std::vector<double> ch(num_channels());
   r.Output(&tau, ch.data());
@@ -415,7 +482,7 @@ TEST_P(ActuationConformance, InterfaceIsConsistent) {
 }
 
 TEST_P(ActuationConformance, LimitsHoldForRandomCommands) {
-  Runner r(a(), c_.period);
+  Runner r(a(), c_.period, c_.nu_r);
   std::mt19937_64 rng(20240611);
   const int nc = num_channels();
   std::vector<double> ch(nc), prev(nc, 0.0);
@@ -464,7 +531,7 @@ TEST_P(ActuationConformance, UnactuatedDofsGetZero) {
     EXPECT_EQ(a().tau_min()[j], 0.0) << kDofNames[j];
     EXPECT_EQ(a().tau_max()[j], 0.0) << kDofNames[j];
   }
-  Runner r(a(), c_.period);
+  Runner r(a(), c_.period, c_.nu_r);
   std::mt19937_64 rng(5);
   std::vector<double> ch(num_channels());
   Vector6 tau;
@@ -505,7 +572,7 @@ TEST_P(ActuationConformance, FeasibleTauIsReproduced) {
     for (int j = 0; j < 6; ++j) {
       if (!act.has(j)) cmd[j] = 50.0 * u(rng);
     }
-    Runner r(a(), c_.period);
+    Runner r(a(), c_.period, c_.nu_r);
     Vector6 applied;
     for (int s = 0; s < settle_samples; ++s) {
       r.Command(s * c_.period, cmd);
@@ -525,7 +592,7 @@ TEST_P(ActuationConformance, DeterministicAndStatesAreIndependent) {
   const int nc = num_channels();
   const int samples = 400;
   auto run = [&](bool interleave) {
-    Runner r(a(), c_.period), other(a(), c_.period);
+    Runner r(a(), c_.period, c_.nu_r), other(a(), c_.period, c_.nu_r);
     std::mt19937_64 rng(3), rng_other(4);
     std::vector<double> out;
     std::vector<double> ch(nc);
@@ -552,7 +619,7 @@ TEST_P(ActuationConformance, DeterministicAndStatesAreIndependent) {
 }
 
 TEST_P(ActuationConformance, NoHeapAllocationInSetCommandOrEvaluate) {
-  Runner r(a(), c_.period);
+  Runner r(a(), c_.period, c_.nu_r);
   std::mt19937_64 rng(17);
   std::vector<Vector6> commands;
   for (int k = 0; k < 500; ++k) commands.push_back(RandomCommand(a(), &rng));
@@ -623,7 +690,7 @@ TEST_P(ActuationConformance, ConstraintSetIsWellFormedAndMatchesTheChannels) {
 TEST_P(ActuationConformance, EveryAppliedForceSatisfiesTheConstraints) {
   const ActuationConstraints& c = a().constraints();
   const int m = c.num_inputs();
-  Runner r(a(), c_.period);
+  Runner r(a(), c_.period, c_.nu_r);
   std::mt19937_64 rng(777);
   std::vector<double> ch(num_channels());
   Eigen::VectorXd u(m), u_prev = Eigen::VectorXd::Zero(m);
@@ -699,7 +766,7 @@ TEST_P(ActuationConformance, SupportPointsOfTheConstraintSetAreOnTheBoundary) {
 
     // (ii) Just outside: every sample saturates and the applied force stays inside along w.
     {
-      Runner r(a(), c_.period);
+      Runner r(a(), c_.period, c_.nu_r);
       Vector6 applied;
       for (int s = 0; s <= settle_samples; ++s) {
         r.Command(s * c_.period, (1.0 + 1e-3) * tau_star);
@@ -712,7 +779,7 @@ TEST_P(ActuationConformance, SupportPointsOfTheConstraintSetAreOnTheBoundary) {
 
     // (iii) Just inside, where the allocation is exact: reproduced without saturation.
     if (c_.allocation_is_exact && c_.settles_on_command) {
-      Runner r(a(), c_.period);
+      Runner r(a(), c_.period, c_.nu_r);
       const Vector6 target = (1.0 - 1e-3) * tau_star;
       for (int s = 0; s < settle_samples; ++s) {
         r.Command(s * c_.period, target);
@@ -730,7 +797,7 @@ TEST_P(ActuationConformance, SupportPointsOfTheConstraintSetAreOnTheBoundary) {
 
     // (iv) With first-order thrusters the boundary is attained by the actuator: thrusts u* apply tau*.
     if (c_.states_are_inputs) {
-      Runner r(a(), c_.period);
+      Runner r(a(), c_.period, c_.nu_r);
       r.SetStates(u_star.data());
       Vector6 applied;
       r.Output(&applied, ch.data());
@@ -752,7 +819,7 @@ TEST_P(ActuationConformance, ZeroCommandGivesZeroForce) {
   Vector6 tau;
   // From rest: exactly zero force and channels at every sample, never saturated.
   {
-    Runner r(a(), c_.period);
+    Runner r(a(), c_.period, c_.nu_r);
     for (int s = 0; s <= settle_samples; ++s) {
       r.Command(s * c_.period, Vector6::Zero());
       ASSERT_FALSE(r.state().saturated) << "sample " << s;
@@ -768,7 +835,7 @@ TEST_P(ActuationConformance, ZeroCommandGivesZeroForce) {
   if (!c_.settles_on_command) return;  // shaft friction: spin-down ends in a stick-slip chatter
   std::mt19937_64 rng(2024);
   for (int trial = 0; trial < 10; ++trial) {
-    Runner r(a(), c_.period);
+    Runner r(a(), c_.period, c_.nu_r);
     double scale = 0.0;
     for (int k = 0; k < 50; ++k) {
       r.Command(k * c_.period, RandomCommand(a(), &rng));
@@ -959,6 +1026,26 @@ std::vector<BrokenSpec> BrokenSpecs() {
                  "could never produce thrust"});
   out.push_back({"rank deficient", th([](ThrusterParams* p) { p->thrusters.resize(4); }), "thrusters",
                  "rank 3 < 5"});
+
+  FinsPropellerSpec fins_base;
+  for (const ActuationExample& e : ActuationExamples()) {
+    if (e.name == "remus100_fins_cross") fins_base = std::get<FinsPropellerSpec>(e.spec);
+  }
+  auto fp = [&fins_base](auto edit) {
+    FinsPropellerSpec s = fins_base;
+    edit(&s);
+    return s;
+  };
+  out.push_back({"zero propeller diameter", fp([](FinsPropellerSpec* s) { s->propeller.diameter = 0.0; }),
+                 "propeller.diameter", "diameter must be a finite number > 0"});
+  out.push_back({"negative fin area", fp([](FinsPropellerSpec* s) { s->fins[1].area = -0.01; }), "fins[1].area",
+                 "area must be a finite number > 0"});
+  out.push_back({"span axis along x", fp([](FinsPropellerSpec* s) { s->fins[0].span_axis = {2.0, 0.0, 0.0}; }),
+                 "fins[0].span_axis", "must not be along the body x axis"});
+  out.push_back({"x layout with two fins", fp([](FinsPropellerSpec* s) { s->layout = FinsPropellerSpec::Layout::kX; }),
+                 "fins", "cannot command pitch, yaw, roll independently (rank 2 < 3)"});
+  out.push_back({"floor above design speed", fp([](FinsPropellerSpec* s) { s->allocation_floor_speed = 3.0; }),
+                 "allocation_floor_speed", "is above design_speed"});
   return out;
 }
 

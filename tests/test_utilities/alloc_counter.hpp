@@ -9,7 +9,7 @@
 // Typical use (gtest macros may allocate, so assert after the guarded code, not inside it):
 //   auto state = actuation.CreateState();          // allowed to allocate
 //   uvtrack::testing::AllocationGuard guard;
-//   actuation.SetCommand(t, tau, state.get());     // must not allocate
+//   actuation.SetCommand(t, tau, nu, state.get()); // must not allocate
 //   EXPECT_EQ(guard.count(), 0u);
 //
 // How: tests/test_utilities/alloc_counter.cpp is linked into uvtrack_tests and replaces the global

@@ -115,7 +115,7 @@ std::string ErrorMessage(const ThrusterParams& p) {
 // state at speed w0 (state index 0): the measured local time constant, s.
 double MeasuredTimeConstant(const ThrusterActuation& a, const Eigen::VectorXd& x0, double f1, double h) {
   auto s = a.CreateState();
-  a.SetCommand(0.0, SurgeCommand(f1), s.get());
+  a.SetCommand(0.0, SurgeCommand(f1), Vector6::Zero(), s.get());
   Eigen::VectorXd x = x0;
   const double w0 = x0[0];
   // The final speed of the step, from a long run (the model's own steady state).
@@ -167,7 +167,7 @@ TEST(ThrusterOneState, FollowsTheClosedFormFromRestAndSettlesOnTheCommand) {
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
   const double F = 40.0, w_c = std::sqrt(F / kK);
-  a.SetCommand(0.0, SurgeCommand(F), s.get());
+  a.SetCommand(0.0, SurgeCommand(F), Vector6::Zero(), s.get());
   EXPECT_EQ(Output(a, *s, x).applied, 0.0);
   Integrate(a, *s, 0.1, 1e-4, &x);
   EXPECT_NEAR(x[0], w_c * std::tanh(w_c * kKq * 0.1 / kJ), 1e-9 * w_c);
@@ -177,7 +177,7 @@ TEST(ThrusterOneState, FollowsTheClosedFormFromRestAndSettlesOnTheCommand) {
   EXPECT_EQ(o.command, F);
   EXPECT_NEAR(x[0], w_c, 1e-9 * w_c);
   // Reverse: the shaft turns the other way and T = k w|w| settles on the command.
-  a.SetCommand(0.0, SurgeCommand(-25.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-25.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 20.0, 1e-3, &x);
   o = Output(a, *s, x);
   EXPECT_LT(x[0], 0.0);
@@ -191,28 +191,28 @@ TEST(ThrusterOneState, StaticFrictionHoldsTheShaftUntilTheTorqueExceedsIt) {
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
   // 9.5 N -> 0.95 N m < 1 N m: no motion at all, exactly.
-  a.SetCommand(0.0, SurgeCommand(9.5), s.get());
+  a.SetCommand(0.0, SurgeCommand(9.5), Vector6::Zero(), s.get());
   Integrate(a, *s, 5.0, 1e-3, &x);
   EXPECT_EQ(x[0], 0.0);
   EXPECT_EQ(Output(a, *s, x).applied, 0.0);
   // 11 N -> 1.1 N m > 1 N m: breaks away; steady state K_q w^2 = 1.1 - 0.5, T = k w^2 = 6 N.
-  a.SetCommand(0.0, SurgeCommand(11.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(11.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 0.01, 1e-4, &x);
   EXPECT_GT(x[0], 0.0);
   Integrate(a, *s, 30.0, 1e-3, &x);
   EXPECT_NEAR(Output(a, *s, x).applied, kK * (1.1 - 0.5) / kKq, 1e-6);
   // Once turning only the Coulomb torque acts: 9.5 N (0.95 N m) keeps it turning, T = 4.5 N.
-  a.SetCommand(0.0, SurgeCommand(9.5), s.get());
+  a.SetCommand(0.0, SurgeCommand(9.5), Vector6::Zero(), s.get());
   Integrate(a, *s, 30.0, 1e-3, &x);
   EXPECT_GT(x[0], 0.0);
   EXPECT_NEAR(Output(a, *s, x).applied, kK * (0.95 - 0.5) / kKq, 1e-6);
   // Same in reverse from rest: -9.5 N stays, -11 N breaks away backwards.
   auto r = a.CreateState();
   Eigen::VectorXd y = Eigen::VectorXd::Zero(1);
-  a.SetCommand(0.0, SurgeCommand(-9.5), r.get());
+  a.SetCommand(0.0, SurgeCommand(-9.5), Vector6::Zero(), r.get());
   Integrate(a, *r, 5.0, 1e-3, &y);
   EXPECT_EQ(y[0], 0.0);
-  a.SetCommand(0.0, SurgeCommand(-11.0), r.get());
+  a.SetCommand(0.0, SurgeCommand(-11.0), Vector6::Zero(), r.get());
   Integrate(a, *r, 30.0, 1e-3, &y);
   EXPECT_LT(y[0], 0.0);
   EXPECT_NEAR(Output(a, *r, y).applied, -kK * (1.1 - 0.5) / kKq, 1e-6);
@@ -225,10 +225,10 @@ TEST(ThrusterOneState, SpinDownUnderCoulombFrictionChattersBelowTheBound) {
   const ThrusterActuation a(OneStateSurge(tau_c, 1.0));
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
-  a.SetCommand(0.0, SurgeCommand(30.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(30.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 10.0, h, &x);
   ASSERT_GT(Output(a, *s, x).applied, 10.0);
-  a.SetCommand(0.0, SurgeCommand(0.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(0.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 5.0, h, &x);  // stops within ~0.5 s (deceleration >= tau_c / J = 50 rad/s^2)
   double worst = 0.0;
   for (int k = 0; k < 1000; ++k) {
@@ -242,10 +242,10 @@ TEST(ThrusterOneState, WithoutStaticFrictionTheCoulombTorqueIsTheBreakaway) {
   const ThrusterActuation a(OneStateSurge(0.5));
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
-  a.SetCommand(0.0, SurgeCommand(4.5), s.get());  // 0.45 N m < 0.5 N m
+  a.SetCommand(0.0, SurgeCommand(4.5), Vector6::Zero(), s.get());  // 0.45 N m < 0.5 N m
   Integrate(a, *s, 2.0, 1e-3, &x);
   EXPECT_EQ(x[0], 0.0);
-  a.SetCommand(0.0, SurgeCommand(6.0), s.get());  // 0.6 N m
+  a.SetCommand(0.0, SurgeCommand(6.0), Vector6::Zero(), s.get());  // 0.6 N m
   Integrate(a, *s, 30.0, 1e-3, &x);
   EXPECT_NEAR(Output(a, *s, x).applied, kK * (0.6 - 0.5) / kKq, 1e-6);
 }
@@ -275,14 +275,14 @@ TEST(ThrusterOneState, ReversalGateStillHoldsTheCommandAtZero) {
   ASSERT_TRUE(a.has_reversal_gate());
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
-  a.SetCommand(0.0, SurgeCommand(3.0), s.get());  // from rest below 5 N: nothing
+  a.SetCommand(0.0, SurgeCommand(3.0), Vector6::Zero(), s.get());  // from rest below 5 N: nothing
   Integrate(a, *s, 2.0, 1e-3, &x);
   EXPECT_EQ(x[0], 0.0);
-  a.SetCommand(0.0, SurgeCommand(20.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(20.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 20.0, 1e-3, &x);
   ASSERT_NEAR(Output(a, *s, x).applied, 20.0, 1e-9 * 20.0);
   // -4 N after +20 N: the thruster is not driven backwards, it only spins down (no reverse thrust).
-  a.SetCommand(0.0, SurgeCommand(-4.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-4.0), Vector6::Zero(), s.get());
   for (int k = 0; k < 200; ++k) {
     Integrate(a, *s, 0.01, 1e-3, &x);
     const Out o = Output(a, *s, x);
@@ -290,7 +290,7 @@ TEST(ThrusterOneState, ReversalGateStillHoldsTheCommandAtZero) {
     ASSERT_EQ(o.command, -4.0);
   }
   EXPECT_LT(Output(a, *s, x).applied, 0.5);
-  a.SetCommand(0.0, SurgeCommand(-20.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-20.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 20.0, 1e-3, &x);
   EXPECT_NEAR(Output(a, *s, x).applied, -20.0, 1e-6 * 20.0);
 }
@@ -322,7 +322,7 @@ TEST(ThrusterTwoState, SteadyThrustEqualsTheCommandForwardAndReverse) {
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
   for (double F : {40.0, -25.0, 5.0}) {
-    a.SetCommand(0.0, SurgeCommand(F), s.get());
+    a.SetCommand(0.0, SurgeCommand(F), Vector6::Zero(), s.get());
     Integrate(a, *s, 150.0, 5e-4, &x);
     const Out o = Output(a, *s, x);
     EXPECT_NEAR(o.applied, F, 1e-7 * std::abs(F)) << F;
@@ -375,11 +375,11 @@ TEST(ThrusterTwoState, ReversalDrivesShaftAndFlowThroughZeroToTheReverseSteadySt
   const ThrusterActuation a(TwoStateSurge());
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
-  a.SetCommand(0.0, SurgeCommand(30.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(30.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 60.0, 5e-4, &x);
   ASSERT_GT(x[0], 0.0);
   ASSERT_GT(x[1], 0.0);
-  a.SetCommand(0.0, SurgeCommand(-30.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-30.0), Vector6::Zero(), s.get());
   bool shaft_reversed = false, flow_reversed = false, thrust_reversed = false;
   for (int k = 0; k < 6000; ++k) {
     Integrate(a, *s, 0.01, 5e-4, &x);
@@ -416,12 +416,12 @@ TEST(ThrusterTwoState, StaticFrictionHoldsTheShaftAtRest) {
   const double ratio = a.steady_state_coefficients().c_q / a.steady_state_coefficients().c_t;
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
-  a.SetCommand(0.0, SurgeCommand(0.9 * 0.1 / ratio), s.get());  // 0.09 N m
+  a.SetCommand(0.0, SurgeCommand(0.9 * 0.1 / ratio), Vector6::Zero(), s.get());  // 0.09 N m
   Integrate(a, *s, 5.0, 1e-3, &x);
   EXPECT_EQ(x[0], 0.0);
   EXPECT_EQ(x[1], 0.0);
   EXPECT_EQ(Output(a, *s, x).applied, 0.0);
-  a.SetCommand(0.0, SurgeCommand(1.5 * 0.1 / ratio), s.get());  // 0.15 N m
+  a.SetCommand(0.0, SurgeCommand(1.5 * 0.1 / ratio), Vector6::Zero(), s.get());  // 0.15 N m
   Integrate(a, *s, 5.0, 1e-3, &x);
   EXPECT_GT(x[0], 0.0);
   EXPECT_GT(Output(a, *s, x).applied, 0.0);
@@ -433,16 +433,16 @@ TEST(ThrusterTwoState, ReversalGateHoldsTheDriveAtZero) {
   const ThrusterActuation a(p);
   auto s = a.CreateState();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
-  a.SetCommand(0.0, SurgeCommand(20.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(20.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 60.0, 5e-4, &x);
   ASSERT_NEAR(Output(a, *s, x).applied, 20.0, 1e-6 * 20.0);
   // -4 N: no reverse torque is applied, so the shaft never turns backwards.
-  a.SetCommand(0.0, SurgeCommand(-4.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-4.0), Vector6::Zero(), s.get());
   for (int k = 0; k < 300; ++k) {
     Integrate(a, *s, 0.01, 5e-4, &x);
     ASSERT_GE(x[0], 0.0) << "sample " << k;
   }
-  a.SetCommand(0.0, SurgeCommand(-20.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-20.0), Vector6::Zero(), s.get());
   Integrate(a, *s, 60.0, 5e-4, &x);
   EXPECT_LT(x[0], 0.0);
   EXPECT_NEAR(Output(a, *s, x).applied, -20.0, 1e-6 * 20.0);
@@ -548,7 +548,7 @@ TEST(ThrusterPhysicalModels, SetCommandAndEvaluateDoNotAllocate) {
     {
       uvtrack::testing::AllocationGuard guard;
       for (const auto& cmd : cmds) {
-        a.SetCommand(0.0, cmd, s.get());
+        a.SetCommand(0.0, cmd, Vector6::Zero(), s.get());
         for (int sub = 0; sub < 20; ++sub) {
           a.Evaluate(x.data(), *s, Vector6::Zero(), xd.data(), &tau, ch.data());
           for (int i = 0; i < x.size(); ++i) x[i] += 2.5e-4 * xd[i];  // explicit Euler: no temporaries

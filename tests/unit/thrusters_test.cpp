@@ -175,7 +175,7 @@ TEST(ThrusterActuation, FeasibleTauIsReproducedExactly) {
     c *= 0.9 / c.cwiseAbs().sum();
     Vector6 tau;
     for (int j = 0; j < 6; ++j) tau[j] = c[j] * (c[j] > 0 ? a.tau_max()[j] : -a.tau_min()[j]);
-    a.SetCommand(0.0, tau, state.get());
+    a.SetCommand(0.0, tau, Vector6::Zero(), state.get());
     EXPECT_FALSE(state->saturated);
     std::vector<double> f;
     const Vector6 applied = Applied(a, *state, &f);
@@ -226,14 +226,14 @@ TEST(ThrusterActuation, ClipClampsEachThrusterAndScaleKeepsTheDirection) {
   ASSERT_GT(f_unc.cwiseAbs().maxCoeff(), 30.4);
 
   auto s_clip = clip.CreateState();
-  clip.SetCommand(0.0, tau, s_clip.get());
+  clip.SetCommand(0.0, tau, Vector6::Zero(), s_clip.get());
   EXPECT_TRUE(s_clip->saturated);
   std::vector<double> f_clip;
   const Vector6 applied_clip = Applied(clip, *s_clip, &f_clip);
   for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(f_clip[i], std::clamp(f_unc[i], -30.4, 30.4));
 
   auto s_scale = scale.CreateState();
-  scale.SetCommand(0.0, tau, s_scale.get());
+  scale.SetCommand(0.0, tau, Vector6::Zero(), s_scale.get());
   EXPECT_TRUE(s_scale->saturated);
   std::vector<double> f_scale;
   const Vector6 applied_scale = Applied(scale, *s_scale, &f_scale);
@@ -326,7 +326,7 @@ TEST(ThrusterActuation, FirstOrderDynamicsHaveTheGivenTimeConstant) {
 
   Vector6 tau = Vector6::Zero();
   tau[0] = 30.0;  // step: 10 N per thruster
-  a.SetCommand(0.0, tau, state.get());
+  a.SetCommand(0.0, tau, Vector6::Zero(), state.get());
   auto f = [&](const Eigen::VectorXd& xs, Eigen::VectorXd* xd, Vector6* tau_out, double* ch) {
     a.Evaluate(xs.data(), *state, Vector6::Zero(), xd->data(), tau_out, ch);
   };
@@ -372,7 +372,7 @@ TEST(ThrusterActuation, UnderactuatedLayoutActuatesOnlyTheReachedDofs) {
   auto s = a.CreateState();
   Vector6 tau;
   tau << 20.0, 30.0, -10.0, 5.0, 5.0, 4.0;
-  a.SetCommand(0.0, tau, s.get());
+  a.SetCommand(0.0, tau, Vector6::Zero(), s.get());
   std::vector<double> f;
   const Vector6 applied = Applied(a, *s, &f);
   // Square T_a: unique solution. N = 0.2 (f_port - f_stbd), X = f_port + f_stbd.
@@ -392,7 +392,7 @@ TEST(ThrusterActuation, NonFiniteCommandHoldsZeroThrust) {
   auto s = a.CreateState();
   Vector6 tau = Vector6::Constant(5.0);
   tau[3] = std::numeric_limits<double>::quiet_NaN();
-  a.SetCommand(0.0, tau, s.get());
+  a.SetCommand(0.0, tau, Vector6::Zero(), s.get());
   EXPECT_TRUE(s->saturated);
   EXPECT_EQ(Applied(a, *s).cwiseAbs().maxCoeff(), 0.0);
 }
@@ -569,7 +569,7 @@ TEST(ThrusterPropeller, ReversalKeepsTheOutputAtZeroUntilTheCommandReachesTheThr
   bool engaged = false;  // expected direction state from rest
   int dir = 0;
   for (double c : cmd) {
-    a.SetCommand(0.0, SurgeCommand(c), s.get());
+    a.SetCommand(0.0, SurgeCommand(c), Vector6::Zero(), s.get());
     const Out1 o = Output(a, *s, x);
     EXPECT_EQ(o.command, c);
     EXPECT_EQ(o.channel, o.applied);
@@ -598,7 +598,7 @@ TEST(ThrusterPropeller, PropellerSpeedFollowsTheSquaredLagAndSettlesOnTheCommand
   Eigen::VectorXd x(1);
   a.InitialStates(x.data());
   EXPECT_EQ(x[0], 0.0);
-  a.SetCommand(0.0, SurgeCommand(F), s.get());
+  a.SetCommand(0.0, SurgeCommand(F), Vector6::Zero(), s.get());
   EXPECT_EQ(Output(a, *s, x).applied, 0.0);  // at rest: no thrust yet
   IntegrateActuator(a, *s, T, T / 1000.0, &x);
   const double w_c = std::sqrt(F / k);
@@ -611,7 +611,7 @@ TEST(ThrusterPropeller, PropellerSpeedFollowsTheSquaredLagAndSettlesOnTheCommand
   EXPECT_EQ(o.applied, k * x[0] * std::abs(x[0]));
   EXPECT_EQ(o.command, F);
   // Reverse command: the propeller turns the other way and f = k w|w| < 0 settles on it.
-  a.SetCommand(0.0, SurgeCommand(-25.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(-25.0), Vector6::Zero(), s.get());
   IntegrateActuator(a, *s, 40 * T, T / 100.0, &x);
   o = Output(a, *s, x);
   EXPECT_LT(x[0], 0.0);
@@ -628,14 +628,14 @@ TEST(ThrusterPropeller, ReversalWithPropellerDynamicsProducesNoReverseThrustBelo
   auto s = a.CreateState();
   Eigen::VectorXd x(1);
   a.InitialStates(x.data());
-  a.SetCommand(0.0, SurgeCommand(20.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(20.0), Vector6::Zero(), s.get());
   IntegrateActuator(a, *s, 40 * T, h_c / 4, &x);
   ASSERT_NEAR(Output(a, *s, x).applied, 20.0, 1e-9 * 20);
   double f_at_crossing = 0.0, f_at_release = 0.0;
   bool released = false;
   for (int k_s = 1; k_s <= 400; ++k_s) {
     const double c = (200 - k_s) / 10.0;
-    a.SetCommand(k_s * h_c, SurgeCommand(c), s.get());
+    a.SetCommand(k_s * h_c, SurgeCommand(c), Vector6::Zero(), s.get());
     IntegrateActuator(a, *s, h_c, h_c / 4, &x);
     const double f = Output(a, *s, x).applied;
     if (std::abs(c) < 1e-9) f_at_crossing = f;
@@ -677,7 +677,7 @@ TEST(ThrusterPropeller, PerThrusterCoefficientAndThresholdOverrideTheDefaults) {
   auto s = a.CreateState();
   Eigen::VectorXd x(3);
   a.InitialStates(x.data());
-  a.SetCommand(0.0, SurgeCommand(9.0), s.get());
+  a.SetCommand(0.0, SurgeCommand(9.0), Vector6::Zero(), s.get());
   IntegrateActuator(a, *s, 2.0, 0.005, &x);
   double ch[6];
   Vector6 tau;
@@ -713,7 +713,7 @@ TEST(ThrusterPropeller, SetCommandAndEvaluateDoNotAllocate) {
   {
     uvtrack::testing::AllocationGuard guard;
     for (const auto& c : cmds) {
-      a.SetCommand(0.0, c, s.get());
+      a.SetCommand(0.0, c, Vector6::Zero(), s.get());
       for (int sub = 0; sub < 4; ++sub) {
         a.Evaluate(x.data(), *s, Vector6::Zero(), xd.data(), &tau, ch.data());
         for (int i = 0; i < x.size(); ++i) x[i] += 0.0025 * xd[i];  // explicit Euler: no temporaries

@@ -65,8 +65,14 @@ class Actuation {
   virtual void InitialStates(double* x_act) const = 0;
 
   /// Called at each controller sample: commanded generalized force -> held channel commands.
+  /// `nu` is the body velocity (u v w p q r) the vehicle's computer knows at that sample: the
+  /// simulator passes the sensed velocity the controller was given (MeasuredState::nu; with
+  /// sensors, the held sensor reading), not the true state and not the velocity relative to the
+  /// water (a vehicle rarely measures the current). A speed-dependent allocation (fins,
+  /// docs/actuation.md §3.13) uses it to choose the actuator commands; actuations whose
+  /// allocation does not depend on the speed (generalized force, thrusters) ignore it.
   /// Must not allocate.
-  virtual void SetCommand(double t, const Vector6& tau_cmd, ActuationState* state) const = 0;
+  virtual void SetCommand(double t, const Vector6& tau_cmd, const Vector6& nu, ActuationState* state) const = 0;
 
   /// Continuous part: derivatives of the actuator states, the applied generalized force and, when
   /// `channel_out` is not null, the applied value of each channel. Must not allocate.

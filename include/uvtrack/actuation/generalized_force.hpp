@@ -71,7 +71,7 @@ class GeneralizedForceActuation final : public Actuation {
   int num_states() const override { return 0; }
   std::unique_ptr<ActuationState> CreateState() const override;
   void InitialStates(double*) const override {}
-  void SetCommand(double t, const Vector6& tau_cmd, ActuationState* state) const override;
+  void SetCommand(double t, const Vector6& tau_cmd, const Vector6& nu, ActuationState* state) const override;
   void Evaluate(const double* x_act, const ActuationState& state, const Vector6& nu_r, double* x_act_dot,
                 Vector6* tau_applied, double* channel_out) const override;
 

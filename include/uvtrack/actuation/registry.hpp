@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "uvtrack/actuation/actuation.hpp"
+#include "uvtrack/actuation/fins_propeller.hpp"
 #include "uvtrack/actuation/generalized_force.hpp"
 #include "uvtrack/actuation/thrusters.hpp"
 #include "uvtrack/common/registry.hpp"
@@ -37,7 +38,8 @@ struct UnregisteredActuationProbe {
 #endif
 
 /// Every registered actuation type, as the struct its configuration is read into.
-using ActuationSpec = std::variant<GeneralizedForceSpec, ThrusterParams UVTRACK_ACTUATION_PROBE_ALTERNATIVE>;
+using ActuationSpec =
+    std::variant<GeneralizedForceSpec, ThrusterParams, FinsPropellerSpec UVTRACK_ACTUATION_PROBE_ALTERNATIVE>;
 
 /// What an actuation is built with besides its spec: facts of the simulation it will run in.
 struct ActuationBuildContext {
@@ -68,6 +70,10 @@ struct ActuationExample {
   /// suite checks that the file builds the same actuation).
   bool vehicle_default = false;
   double control_period = 0.01;  ///< s, the build context's controller period
+  /// The body velocity relative to the water (u v w p q r) at which the conformance suite and the
+  /// benchmarks evaluate the example, also passed to SetCommand as the sensed velocity: zero for
+  /// actuations that do not depend on the speed, the design speed forward for fins_propeller.
+  Vector6 nu_r = Vector6::Zero();
 };
 /// At least one example for every registered type.
 std::vector<ActuationExample> ActuationExamples();

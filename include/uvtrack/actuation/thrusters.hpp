@@ -247,7 +247,7 @@ class ThrusterActuation final : public Actuation {
   /// reversal gate (when a threshold is set). Sets `saturated` when any thruster had to be
   /// clipped, scaled or fixed at a limit. Commands on unactuated DOFs are ignored.
   /// Allocation-free.
-  void SetCommand(double t, const Vector6& tau_cmd, ActuationState* state) const override;
+  void SetCommand(double t, const Vector6& tau_cmd, const Vector6& nu, ActuationState* state) const override;
   /// tau_applied = T f with f the gated held command (kNone), the thrust states (kFirstOrder),
   /// k omega |omega| (kPropellerSpeed, kOneState) or the lift/drag thrust T(omega, u_a)
   /// (kTwoState), clamped to the box; x_act_dot as in Dynamics.

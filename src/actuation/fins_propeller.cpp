@@ -1,0 +1,516 @@
+// Fin-and-propeller actuation (include/uvtrack/actuation/fins_propeller.hpp, docs/actuation.md
+// §3.13). Model equations after T. I. Fossen, Python Vehicle Simulator,
+// src/python_vehicle_simulator/vehicles/remus100.py, commit c717e073d7a8 (2025-05-13), written
+// anew here; REMUS 100 calibration point from B. Allen, W. S. Vorus, T. Prestero (2000), OCEANS
+// 2000, doi:10.1109/OCEANS.2000.882209.
+#include "uvtrack/actuation/fins_propeller.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "uvtrack/common/error.hpp"
+#include "uvtrack/common/format.hpp"
+
+namespace uvtrack::actuation {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
+// A row of the design-speed B is "non-zero" (the DOF is actuated) above this fraction of its
+// largest entry (removes floating-point residue, as the thruster actuation does).
+constexpr double kRowTolerance = 1e-12;
+// The allocation's fixed-point iteration (fin drag moments, propeller torque on roll) stops when
+// successive iterates agree to this relative accuracy, or after kMaxIterations.
+constexpr double kIterationTolerance = 1e-15;
+constexpr int kMaxIterations = 60;
+
+struct FinsPropellerState final : ActuationState {
+  FinsPropellerActuation::Allocation held;
+  Vector6 residual = Vector6::Zero();
+};
+
+std::string Num(double v) { return FormatNumber(v, 6); }
+
+void RequirePositive(double v, const std::string& key, const std::string& what) {
+  if (!std::isfinite(v) || !(v > 0.0)) {
+    throw Error::ForKey(key, key.substr(key.rfind('.') + 1) + " must be a finite number > 0 (" + what + "; got " +
+                                 Num(v) + ")");
+  }
+}
+
+void RequireFinite(double v, const std::string& key, const std::string& what) {
+  if (!std::isfinite(v)) throw Error::ForKey(key, "must be a finite number (" + what + ")");
+}
+
+void RequireFraction(double v, const std::string& key, const std::string& what) {
+  if (!std::isfinite(v) || !(v >= 0.0) || !(v < 1.0)) {
+    throw Error::ForKey(key, key.substr(key.rfind('.') + 1) + " must be in [0, 1) (" + what + "; got " + Num(v) + ")");
+  }
+}
+
+double Clamp(double v, double lim) { return std::clamp(v, -lim, lim); }
+
+}  // namespace
+
+FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std::move(spec)) {
+  // ---- validation: every key as a file spells it, relative to the actuation ----
+  RequirePositive(s_.density, "density", "rho of the water, kg/m^3");
+  PropellerSpec& p = s_.propeller;
+  RequirePositive(p.diameter, "propeller.diameter", "D_p, m");
+  RequirePositive(p.K_T0, "propeller.K_T0", "thrust coefficient at J = 0");
+  RequirePositive(p.K_Q0, "propeller.K_Q0", "torque coefficient at J = 0");
+  RequireFinite(p.K_Tmax, "propeller.K_Tmax", "thrust coefficient at J = J_max");
+  RequireFinite(p.K_Qmax, "propeller.K_Qmax", "torque coefficient at J = J_max");
+  RequirePositive(p.J_max, "propeller.J_max", "advance ratio of the K_T(J), K_Q(J) line");
+  RequireFraction(p.wake_fraction, "propeller.wake_fraction", "w, V_a = (1 - w) U");
+  RequireFraction(p.thrust_deduction, "propeller.thrust_deduction", "t, surge force (1 - t) X_p");
+  RequirePositive(p.n_max_rpm, "propeller.n_max_rpm", "largest propeller speed, rpm");
+  RequirePositive(p.time_constant, "propeller.time_constant", "T_n of the propeller-speed lag, s");
+  if (p.rate_limit_rpm_per_s) {
+    RequirePositive(*p.rate_limit_rpm_per_s, "propeller.rate_limit_rpm_per_s",
+                    "largest propeller acceleration, rpm/s; remove it for none");
+  }
+  RequireFinite(p.roll_torque_factor, "propeller.roll_torque_factor", "roll force = factor * K_p");
+  if (!p.position.allFinite()) throw Error::ForKey("propeller.position", "must be finite (m, body frame)");
+  RequirePositive(s_.design_speed, "design_speed", "forward speed of the exported constraint set, m/s");
+  RequirePositive(s_.allocation_floor_speed, "allocation_floor_speed",
+                  "the fins are allocated at max(u, floor) m/s");
+  if (s_.allocation_floor_speed > s_.design_speed) {
+    throw Error::ForKey("allocation_floor_speed", "allocation_floor_speed " + Num(s_.allocation_floor_speed) +
+                                                      " m/s is above design_speed " + Num(s_.design_speed) +
+                                                      " m/s; the floor is a low-speed rule");
+  }
+  const int k = num_fins();
+  if (k == 0) throw Error::ForKey("fins", "at least one fin is required; add an entry under 'fins'");
+  if (k > kMaxFins) {
+    throw Error::ForKey("fins", std::to_string(k) + " fins given, at most " + std::to_string(kMaxFins) +
+                                    " are supported");
+  }
+  std::set<std::string> seen;
+  for (int i = 0; i < k; ++i) {
+    FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
+    const std::string key = "fins[" + std::to_string(i) + "]";
+    if (f.name.empty()) throw Error::ForKey(key + ".name", "give the fin a non-empty name (it names its log columns)");
+    if (f.name.find_first_of(" \t\r\n,") != std::string::npos) {
+      throw Error::ForKey(key + ".name", "the name '" + f.name + "' must not contain spaces or commas");
+    }
+    if (f.name == "propeller" || f.name.rfind("residual_", 0) == 0) {
+      throw Error::ForKey(key + ".name", "the name '" + f.name + "' is reserved (propeller, residual_*)");
+    }
+    if (!seen.insert(f.name).second) {
+      throw Error::ForKey(key + ".name", "the name '" + f.name + "' is used twice; fin names must be unique");
+    }
+    if (!f.position.allFinite()) throw Error::ForKey(key + ".position", "must be finite (m, body frame)");
+    const double len = f.span_axis.allFinite() ? f.span_axis.norm() : 0.0;
+    if (!(len > 1e-9)) {
+      throw Error::ForKey(key + ".span_axis", "span_axis must be a finite non-zero vector (the axis the fin rotates "
+                                              "about, body frame), e.g. [0, 1, 0] for a stern plane");
+    }
+    f.span_axis /= len;
+    const Vector3 chord = Vector3::UnitX() - f.span_axis.x() * f.span_axis;
+    if (!(chord.norm() > 1e-3)) {
+      throw Error::ForKey(key + ".span_axis", "span_axis must not be along the body x axis (a fin rotating about x "
+                                              "makes no lift in forward flow)");
+    }
+    axis_[i] = f.span_axis;
+    chord_[i] = chord.normalized();
+    RequirePositive(f.area, key + ".area", "fin planform area, m^2");
+    RequirePositive(f.lift_slope, key + ".lift_slope", "CL_delta, per rad");
+    if (f.drag_factor && (!std::isfinite(*f.drag_factor) || *f.drag_factor < 0.0)) {
+      throw Error::ForKey(key + ".drag_factor", "drag_factor must be a finite number >= 0 (k_D of C_D = k_D alpha^2; "
+                                                "got " + Num(*f.drag_factor) + "); remove it for k_D = lift_slope");
+    }
+    kd_[i] = f.drag_factor.value_or(f.lift_slope);
+    if (f.stall_angle) RequirePositive(*f.stall_angle, key + ".stall_angle", "rad; remove it for no stall");
+    stall_[i] = f.stall_angle.value_or(kInf);
+    if (!std::isfinite(f.max_angle) || !(f.max_angle > 0.0) || !(f.max_angle < 0.5 * kPi)) {
+      throw Error::ForKey(key + ".max_angle", "max_angle must be in (0, pi/2) rad (got " + Num(f.max_angle) +
+                                                  "); angles are radians: 15 deg = 0.261799");
+    }
+    lim_[i] = f.max_angle;
+    RequirePositive(f.time_constant, key + ".time_constant", "servo lag, s");
+    if (f.rate_limit) RequirePositive(*f.rate_limit, key + ".rate_limit", "rad/s; remove it for none");
+    rate_[i] = f.rate_limit.value_or(kInf);
+  }
+  n_max_ = p.n_max_rpm / 60.0;
+  n_rate_ = p.rate_limit_rpm_per_s ? *p.rate_limit_rpm_per_s / 60.0 : kInf;
+  roll_input_ = p.roll_torque_factor != 0.0;
+  prop_col_.head<3>() = Vector3::UnitX();
+  prop_col_.tail<3>() = p.position.cross(Vector3::UnitX());
+
+  commanded_.set(0);
+  commanded_.set(4);
+  commanded_.set(5);
+  if (s_.layout == FinsPropellerSpec::Layout::kX) {
+    commanded_.set(3);
+    num_moment_rows_ = 3;
+  }
+
+  // ---- the fins must command the layout's moment DOFs independently ----
+  {
+    Eigen::MatrixXd G(num_moment_rows_, k);
+    for (int i = 0; i < k; ++i) {
+      Column cl, cd;
+      FinColumns(i, chord_[i], &cl, &cd);
+      for (int r = 0; r < num_moment_rows_; ++r) G(r, i) = cl[moment_rows_[r]] * s_.fins[i].area * s_.fins[i].lift_slope;
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(G);
+    const Eigen::VectorXd sv = svd.singularValues();
+    int rank = 0;
+    for (int j = 0; j < sv.size(); ++j) rank += sv[j] > 1e-9 * std::max(sv[0], 1e-300) ? 1 : 0;
+    if (rank < num_moment_rows_) {
+      std::string dofs;
+      for (int r = 0; r < num_moment_rows_; ++r) dofs += std::string(r ? ", " : "") + std::string(kDofNames[moment_rows_[r]]);
+      throw Error::ForKey("fins", "the fins' lift moments cannot command " + dofs + " independently (rank " +
+                                      std::to_string(rank) + " < " + std::to_string(num_moment_rows_) + ") for layout " +
+                                      std::string(EnumName(s_.layout)) +
+                                      "; add or move fins (layout x needs at least three fins off the x axis)");
+    }
+  }
+
+  // ---- the design-speed constraint set ----
+  const int m = 1 + (roll_input_ ? 1 : 0) + 2 * k;
+  constraints_.B.setZero(6, m);
+  constraints_.u_min.resize(m);
+  constraints_.u_max.resize(m);
+  constraints_.du_max = Eigen::VectorXd::Constant(m, kInf);
+  Vector6 nu_d = Vector6::Zero();
+  nu_d[0] = s_.design_speed;
+  const double v_a = (1.0 - p.wake_fraction) * nu_d.head<3>().norm();
+  {
+    // Extremes over |n| <= n_max: the ends, n = 0 and the stationary point of the n > 0 branch.
+    double x_lo = 0.0, x_hi = 0.0, q_lo = 0.0, q_hi = 0.0;
+    const double vd = v_a / p.diameter;
+    const double n_star_t = -(p.K_Tmax - p.K_T0) / p.J_max * vd / (2.0 * p.K_T0);
+    const double n_star_q = -(p.K_Qmax - p.K_Q0) / p.J_max * vd / (2.0 * p.K_Q0);
+    for (double n : {-n_max_, n_max_, n_star_t, n_star_q}) {
+      if (!(std::abs(n) <= n_max_)) continue;
+      double x = 0.0, q = 0.0;
+      PropellerForces(n, v_a, &x, &q);
+      x_lo = std::min(x_lo, x);
+      x_hi = std::max(x_hi, x);
+      q_lo = std::min(q_lo, q);
+      q_hi = std::max(q_hi, q);
+    }
+    int c = 0;
+    constraints_.B.col(c) = prop_col_;
+    constraints_.u_min[c] = (1.0 - p.thrust_deduction) * x_lo;
+    constraints_.u_max[c] = (1.0 - p.thrust_deduction) * x_hi;
+    names_.push_back("propeller.thrust");
+    ++c;
+    if (roll_input_) {
+      constraints_.B(3, c) = 1.0;
+      const double a = p.roll_torque_factor * q_lo, b = p.roll_torque_factor * q_hi;
+      constraints_.u_min[c] = std::min(a, b);
+      constraints_.u_max[c] = std::max(a, b);
+      names_.push_back("propeller.roll_torque");
+      ++c;
+    }
+    for (int i = 0; i < k; ++i) {
+      const FinSpec& f = s_.fins[i];
+      const FinFlow fl = Flow(i, nu_d.head<3>());
+      Column cl, cd;
+      FinColumns(i, fl.e, &cl, &cd);
+      const double lift_max = fl.q * f.area * f.lift_slope * std::min(lim_[i], stall_[i]);
+      const double drag_max = fl.q * f.area * kd_[i] * lim_[i] * lim_[i];
+      constraints_.B.col(c + i) = cl;
+      constraints_.u_min[c + i] = -lift_max;
+      constraints_.u_max[c + i] = lift_max;
+      constraints_.B.col(c + k + i) = cd;
+      constraints_.u_min[c + k + i] = 0.0;
+      constraints_.u_max[c + k + i] = drag_max;
+      if (!(drag_max > 0.0)) {
+        throw Error::ForKey("fins[" + std::to_string(i) + "].drag_factor",
+                            "drag_factor 0 gives a drag input without range; use drag_factor > 0");
+      }
+    }
+    for (int i = 0; i < k; ++i) names_.push_back(f_name(i) + ".lift");
+    for (int i = 0; i < k; ++i) names_.push_back(f_name(i) + ".drag");
+  }
+  const double row_tol = kRowTolerance * std::max(1.0, constraints_.B.cwiseAbs().maxCoeff());
+  for (int j = 0; j < 6; ++j) {
+    if (constraints_.B.row(j).cwiseAbs().maxCoeff() > row_tol) {
+      actuated_.set(j);
+    } else {
+      constraints_.B.row(j).setZero();
+    }
+  }
+  for (int j = 0; j < 6; ++j) {
+    if (commanded_.has(j) && !actuated_.has(j)) {
+      throw Error::ForKey("fins", "the layout commands " + std::string(kDofNames[j]) +
+                                      " but no fin or the propeller acts on it at the design speed");
+    }
+  }
+  first_rpm_channel_ = m;
+  names_.push_back("propeller.rpm");
+  for (int i = 0; i < k; ++i) names_.push_back(f_name(i) + ".angle_deg");
+  for (int j = 0; j < 6; ++j) names_.push_back("residual_" + std::string(kDofNames[j]));
+
+  // ---- pure-DOF ranges at the design speed: bisection on the allocation's saturation ----
+  for (int j = 0; j < 6; ++j) {
+    if (!commanded_.has(j)) continue;
+    for (int sign : {1, -1}) {
+      double hi = 0.0;  // the support of B * box along sign e_j bounds what can be produced
+      for (int c = 0; c < m; ++c) {
+        const double b = sign * constraints_.B(j, c);
+        hi += std::max(b * constraints_.u_max[c], b * constraints_.u_min[c]);
+      }
+      hi = 1.01 * hi + 1e-9;
+      double lo = 0.0;
+      Allocation a;
+      Vector6 tau = Vector6::Zero();
+      tau[j] = sign * hi;
+      Allocate(tau, nu_d, &a);
+      if (a.saturated) {
+        for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          tau[j] = sign * mid;
+          Allocate(tau, nu_d, &a);
+          (a.saturated ? hi : lo) = mid;
+        }
+      } else {
+        lo = hi;
+      }
+      (sign > 0 ? tau_max_[j] : tau_min_[j]) = sign * lo;
+    }
+  }
+}
+
+std::string FinsPropellerActuation::f_name(int i) const { return s_.fins[static_cast<std::size_t>(i)].name; }
+
+void FinsPropellerActuation::PropellerForces(double n, double v_a, double* thrust, double* torque) const {
+  const PropellerSpec& p = s_.propeller;
+  const double d = p.diameter;
+  const double c4 = s_.density * d * d * d * d;
+  const double c5 = c4 * d;
+  const double an = std::abs(n);
+  if (n > 0.0) {
+    const double vd = v_a / d;
+    *thrust = c4 * (p.K_T0 * an * n + (p.K_Tmax - p.K_T0) / p.J_max * vd * an);
+    *torque = c5 * (p.K_Q0 * an * n + (p.K_Qmax - p.K_Q0) / p.J_max * vd * an);
+  } else {
+    *thrust = c4 * p.K_T0 * an * n;
+    *torque = c5 * p.K_Q0 * an * n;
+  }
+}
+
+double FinsPropellerActuation::InvertThrust(double thrust, double v_a) const {
+  const PropellerSpec& p = s_.propeller;
+  const double d = p.diameter;
+  const double c4 = s_.density * d * d * d * d;
+  if (thrust > 0.0) {
+    // c4 (a n^2 + b n) = X, n > 0: the larger root (above the windmilling range when b < 0).
+    const double a = p.K_T0;
+    const double b = (p.K_Tmax - p.K_T0) / p.J_max * (v_a / d);
+    return (-b + std::sqrt(b * b + 4.0 * a * thrust / c4)) / (2.0 * a);
+  }
+  return -std::sqrt(-thrust / (c4 * p.K_T0));
+}
+
+FinsPropellerActuation::FinFlow FinsPropellerActuation::Flow(int i, const Vector3& v) const {
+  FinFlow f;
+  const Vector3& s = axis_[i];
+  const Vector3 vp = v - v.dot(s) * s;
+  const double u2 = vp.squaredNorm();
+  f.q = 0.5 * s_.density * u2;
+  const bool flow_dirs = s_.force_directions == FinsPropellerSpec::ForceDirections::kFlow;
+  f.e = (flow_dirs && u2 > 0.0) ? Vector3(vp / std::sqrt(u2)) : chord_[i];
+  if (s_.inflow == FinsPropellerSpec::Inflow::kLocal && u2 > 0.0) {
+    // Angle from the in-plane flow to the zero-deflection chord, about s (unnormalized operands:
+    // exactly zero for flow along the chord).
+    f.alpha0 = std::atan2(vp.cross(chord_[i]).dot(s), vp.dot(chord_[i]));
+  }
+  return f;
+}
+
+void FinsPropellerActuation::FinColumns(int i, const Vector3& e, Column* lift, Column* drag) const {
+  const Vector3& r = s_.fins[static_cast<std::size_t>(i)].position;
+  const Vector3 l = axis_[i].cross(e);
+  lift->head<3>() = l;
+  lift->tail<3>() = r.cross(l);
+  drag->head<3>() = -e;
+  drag->tail<3>() = r.cross(Vector3(-e));
+}
+
+Vector6 FinsPropellerActuation::Force(double n, const double* delta, const Vector6& nu_r, double* inputs) const {
+  const PropellerSpec& p = s_.propeller;
+  const Vector3 v = nu_r.head<3>();
+  const Vector3 w = nu_r.tail<3>();
+  const double v_a = (1.0 - p.wake_fraction) * v.norm();
+  double x_p = 0.0, k_p = 0.0;
+  PropellerForces(n, v_a, &x_p, &k_p);
+  const double thrust = (1.0 - p.thrust_deduction) * x_p;
+  Vector6 tau = thrust * prop_col_;
+  int c = 0;
+  if (inputs) inputs[c] = thrust;
+  ++c;
+  if (roll_input_) {
+    const double roll = p.roll_torque_factor * k_p;
+    tau[3] += roll;
+    if (inputs) inputs[c] = roll;
+    ++c;
+  }
+  const int k = num_fins();
+  const bool local = s_.inflow == FinsPropellerSpec::Inflow::kLocal;
+  for (int i = 0; i < k; ++i) {
+    const FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
+    const Vector3 vf = local ? Vector3(v + w.cross(f.position)) : v;
+    const FinFlow fl = Flow(i, vf);
+    const double alpha = delta[i] + fl.alpha0;
+    const double lift = fl.q * f.area * f.lift_slope * Clamp(alpha, stall_[i]);
+    const double drag = fl.q * f.area * kd_[i] * alpha * alpha;
+    Column cl, cd;
+    FinColumns(i, fl.e, &cl, &cd);
+    tau += lift * cl;
+    tau += drag * cd;
+    if (inputs) {
+      inputs[c + i] = lift;
+      inputs[c + k + i] = drag;
+    }
+  }
+  for (int j = 0; j < 6; ++j) {
+    if (!actuated_.has(j)) tau[j] = 0.0;
+  }
+  return tau;
+}
+
+void FinsPropellerActuation::Allocate(const Vector6& tau_cmd, const Vector6& nu, Allocation* out) const {
+  *out = Allocation{};
+  for (int j = 0; j < 6; ++j) {
+    if (commanded_.has(j) && !std::isfinite(tau_cmd[j])) {
+      out->saturated = true;  // a non-finite command holds everything at zero (flagged)
+      return;
+    }
+  }
+  if (!nu.allFinite()) {
+    out->saturated = true;
+    return;
+  }
+  const PropellerSpec& p = s_.propeller;
+  const int k = num_fins();
+  const int mr = num_moment_rows_;
+  // The fins' angles are found for straight-ahead flow at max(u, floor) (the zero-speed rule);
+  // their drag and surge force, which the propeller compensates, are predicted at straight-ahead
+  // flow at the sensed u (the same flow at u >= floor); the propeller at the sensed speed.
+  const double v_a = (1.0 - p.wake_fraction) * nu.head<3>().norm();
+  Vector3 v_alloc = Vector3::Zero(), v_true = Vector3::Zero();
+  v_alloc[0] = std::max(nu[0], s_.allocation_floor_speed);
+  v_true[0] = nu[0];
+
+  // Per fin: lift per rad (inversion flow) in G; lift per rad g_i, drag per rad^2 h_i and their
+  // columns at the predicted flow.
+  std::array<Column, kMaxFins> cl{}, cd{};
+  std::array<double, kMaxFins> g{}, h{}, lim{};
+  Eigen::Matrix<double, 3, kMaxFins> G = Eigen::Matrix<double, 3, kMaxFins>::Zero();
+  for (int i = 0; i < k; ++i) {
+    const FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
+    const FinFlow fa = Flow(i, v_alloc);
+    Column cla, cda;
+    FinColumns(i, fa.e, &cla, &cda);
+    for (int r = 0; r < mr; ++r) G(r, i) = fa.q * f.area * f.lift_slope * cla[moment_rows_[r]];
+    const FinFlow ft = Flow(i, v_true);
+    FinColumns(i, ft.e, &cl[i], &cd[i]);
+    g[i] = ft.q * f.area * f.lift_slope;
+    h[i] = ft.q * f.area * kd_[i];
+    lim[i] = std::min(lim_[i], stall_[i]);
+  }
+  // Least-norm solution delta = G^T (G G^T)^-1 m (rows beyond mr are padded with the identity).
+  Eigen::Matrix3d A = G * G.transpose();
+  for (int r = mr; r < 3; ++r) A(r, r) = 1.0;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+
+  double n = 0.0;
+  std::array<double, kMaxFins> delta{};
+  bool fin_clipped = false, n_clipped = false;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    double x_p = 0.0, k_p = 0.0;
+    PropellerForces(n, v_a, &x_p, &k_p);
+    Vector6 known = (1.0 - p.thrust_deduction) * x_p * prop_col_;  // propeller + fin drag
+    if (roll_input_) known[3] += p.roll_torque_factor * k_p;
+    for (int i = 0; i < k; ++i) known += h[i] * delta[i] * delta[i] * cd[i];
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (int r = 0; r < mr; ++r) m[r] = tau_cmd[moment_rows_[r]] - known[moment_rows_[r]];
+    const Eigen::Vector3d y = ldlt.solve(m);
+    std::array<double, kMaxFins> next{};
+    double change = 0.0, size = 0.0;
+    fin_clipped = false;
+    for (int i = 0; i < k; ++i) {
+      double d = 0.0;
+      for (int r = 0; r < mr; ++r) d += G(r, i) * y[r];
+      if (std::abs(d) > lim[i]) fin_clipped = true;
+      next[i] = Clamp(d, lim[i]);
+      change = std::max(change, std::abs(next[i] - delta[i]));
+      size = std::max(size, std::abs(next[i]));
+    }
+    // Surge: the propeller makes the command minus the fins' surge force (their drag).
+    double x_fins = 0.0;
+    for (int i = 0; i < k; ++i) x_fins += g[i] * next[i] * cl[i][0] + h[i] * next[i] * next[i] * cd[i][0];
+    const double x_req = (tau_cmd[0] - x_fins) / (1.0 - p.thrust_deduction);
+    const double n_u = InvertThrust(x_req, v_a);
+    n_clipped = std::abs(n_u) > n_max_;
+    const double n_next = Clamp(n_u, n_max_);
+    change = std::max(change, std::abs(n_next - n) / std::max(1.0, n_max_));
+    size = std::max(size, 1.0);
+    n = n_next;
+    delta = next;
+    if (change <= kIterationTolerance * size && it > 0) break;
+  }
+  out->n = n;
+  out->delta = delta;
+  out->saturated = fin_clipped || n_clipped;
+  out->expected = Force(n, delta.data(), nu, nullptr);
+  if (nu[0] < s_.allocation_floor_speed) {
+    // Below the floor the fins cannot be trusted to make what they were allocated for.
+    for (int r = 0; r < mr; ++r) {
+      if (tau_cmd[moment_rows_[r]] != 0.0) out->saturated = true;
+    }
+  }
+}
+
+std::unique_ptr<ActuationState> FinsPropellerActuation::CreateState() const {
+  return std::make_unique<FinsPropellerState>();
+}
+
+void FinsPropellerActuation::InitialStates(double* x_act) const { std::fill(x_act, x_act + num_states(), 0.0); }
+
+void FinsPropellerActuation::SetCommand(double, const Vector6& tau_cmd, const Vector6& nu,
+                                        ActuationState* state) const {
+  auto* s = static_cast<FinsPropellerState*>(state);
+  Allocate(tau_cmd, nu, &s->held);
+  s->saturated = s->held.saturated;
+  if (tau_cmd.allFinite() && nu.allFinite()) {
+    s->residual = tau_cmd - s->held.expected;
+  } else {
+    s->residual.setZero();
+  }
+}
+
+void FinsPropellerActuation::Evaluate(const double* x_act, const ActuationState& state, const Vector6& nu_r,
+                                      double* x_act_dot, Vector6* tau_applied, double* channel_out) const {
+  const auto& s = static_cast<const FinsPropellerState&>(state);
+  const int k = num_fins();
+  // First-order lags towards the held commands, with rate limits; the applied values are the
+  // states clamped to the amplitude limits (the lag keeps them inside; the clamp guards a step).
+  x_act_dot[0] = Clamp((s.held.n - x_act[0]) / s_.propeller.time_constant, n_rate_);
+  const double n = Clamp(x_act[0], n_max_);
+  std::array<double, kMaxFins> delta{};
+  for (int i = 0; i < k; ++i) {
+    x_act_dot[1 + i] = Clamp((s.held.delta[i] - x_act[1 + i]) / s_.fins[static_cast<std::size_t>(i)].time_constant,
+                             rate_[i]);
+    delta[i] = Clamp(x_act[1 + i], lim_[i]);
+  }
+  *tau_applied = Force(n, delta.data(), nu_r, channel_out);
+  if (channel_out) {
+    double* ch = channel_out + first_rpm_channel_;
+    ch[0] = 60.0 * n;
+    for (int i = 0; i < k; ++i) ch[1 + i] = kRadToDeg * delta[i];
+    for (int j = 0; j < 6; ++j) ch[1 + k + j] = s.residual[j];
+  }
+}
+
+}  // namespace uvtrack::actuation
