@@ -395,6 +395,11 @@ TEST(FinsPropellerScenario, LayoutFilesBuildTheRegistryExamples) {
     EXPECT_LT((a->constraints().B - ex.constraints().B).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((a->constraints().u_max - ex.constraints().u_max).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((a->tau_max() - ex.tau_max()).cwiseAbs().maxCoeff(), 1e-9);
+    // The resolved scenario writes the actuation inline (every key through Serialize) and reads back.
+    const scenario::Scenario sc = scenario::Scenario::FromText(text, "test.yaml", ".", {});
+    const std::string resolved = sc.ResolvedYaml();
+    EXPECT_NE(resolved.find("\nactuation:\n  type: fins_propeller"), std::string::npos) << resolved;
+    EXPECT_EQ(scenario::Scenario::FromText(resolved, "resolved.yaml", ".", {}).ResolvedYaml(), resolved);
   }
 }
 
