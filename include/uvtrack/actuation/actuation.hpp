@@ -23,7 +23,9 @@ namespace uvtrack::actuation {
 /// u is the vector of the actuation's first num_inputs() channels (channel_names(), applied
 /// values): the force of each actuated DOF for generalized force (B = the unit columns e_j of the
 /// actuated DOFs), the thrust of each thruster for thrusters (B = T, the configuration matrix).
-/// Every tau the actuation applies is B u for a u inside these bounds. Rows of B on unactuated
+/// Every tau the actuation applies is B u for a u inside these bounds (for an actuation whose
+/// forces depend on the speed through the water, fins_propeller, at its declared design speed:
+/// docs/actuation.md §3.13.5). Rows of B on unactuated
 /// DOFs are exactly zero. A missing bound is +-infinity (also for the 1e300 "unlimited" default
 /// of GeneralizedForceParams). Built once with the actuation; reading it does not allocate.
 struct ActuationConstraints {
@@ -52,7 +54,8 @@ class Actuation {
   virtual Vector6 tau_min() const = 0;
   virtual Vector6 tau_max() const = 0;
   /// The exact linear description of the applicable generalized forces (see ActuationConstraints).
-  /// Unlike tau_min()/tau_max() it is not conservative: its boundary is reached.
+  /// Unlike tau_min()/tau_max() it is not conservative: its boundary is reached (fins_propeller:
+  /// every input bound is reached, but its box relaxes the thrust-torque and lift-drag couplings).
   virtual const ActuationConstraints& constraints() const = 0;
 
   /// Actuator channels (generalized-force DOFs, or thrusters), logged as "act.<name>".
