@@ -165,6 +165,11 @@ std::vector<std::string> NumericKeyPaths(const VehicleConfig& c) {
     if (const auto* gf = std::get_if<actuation::GeneralizedForceSpec>(&*c.actuation)) {
       for (const auto& [dof, r] : gf->limits) k.push_back("actuation.limits." + dof);
       for (const auto& [dof, r] : gf->rate_limits) k.push_back("actuation.rate_limits." + dof);
+    } else if (std::holds_alternative<actuation::FinsPropellerSpec>(*c.actuation)) {
+      for (const char* key : {"actuation.density", "actuation.propeller", "actuation.fins", "actuation.design_speed",
+                              "actuation.allocation_floor_speed"}) {
+        k.push_back(key);
+      }
     } else {
       const auto& th = std::get<actuation::ThrusterParams>(*c.actuation);
       k.push_back("actuation.thrusters");
