@@ -7,6 +7,10 @@
 //   BM_PlantDerivative/<actuation>     Plant::Derivative: current, actuation, dynamics, kinematics
 //   BM_Rk4Step/<actuation>             sim::Rk4Step with Plant::Derivative (4 derivative evaluations)
 //   BM_ActuationSetCommand/<actuation> Actuation::SetCommand (allocation + saturation for thrusters)
+//   BM_RemusStep/<vehicle>             one controller sample of a REMUS 100 model: SetCommand, then
+//                                      one sim::Rk4Step of the plant with its default actuation
+//                                      (remus100, remus100_full: generalized force; remus100_fins:
+//                                      propeller and fins, 3 actuator states), at 2.5 m/s
 //
 // <actuation> is `generalized_force` (6-DOF direct force, no actuator states) or `thrusters`
 // (the BlueROV2 Heavy's 8 thrusters with first-order thrust dynamics: 8 extra states).
@@ -32,6 +36,7 @@ void BM_VehicleAcceleration(benchmark::State& state, const std::string& name, bo
   }
 }
 BENCHMARK_CAPTURE(BM_VehicleAcceleration, remus100, std::string("remus100"), true);
+BENCHMARK_CAPTURE(BM_VehicleAcceleration, remus100_full, std::string("remus100_full"), true);
 BENCHMARK_CAPTURE(BM_VehicleAcceleration, remus100_prestero, std::string("remus100_prestero"), true);
 BENCHMARK_CAPTURE(BM_VehicleAcceleration, bluerov2_heavy, std::string("bluerov2_heavy"), false);
 BENCHMARK_CAPTURE(BM_VehicleAcceleration, jhu_rov, std::string("jhu_rov"), false);
@@ -52,6 +57,7 @@ void BM_AccelerationJacobians(benchmark::State& state, const std::string& name, 
   }
 }
 BENCHMARK_CAPTURE(BM_AccelerationJacobians, remus100, std::string("remus100"), true);
+BENCHMARK_CAPTURE(BM_AccelerationJacobians, remus100_full, std::string("remus100_full"), true);
 BENCHMARK_CAPTURE(BM_AccelerationJacobians, remus100_prestero, std::string("remus100_prestero"), true);
 BENCHMARK_CAPTURE(BM_AccelerationJacobians, bluerov2_heavy, std::string("bluerov2_heavy"), false);
 BENCHMARK_CAPTURE(BM_AccelerationJacobians, jhu_rov, std::string("jhu_rov"), false);
@@ -121,6 +127,44 @@ void BM_Rk4Step(benchmark::State& state, bool thrusters) {
 }
 BENCHMARK_CAPTURE(BM_Rk4Step, generalized_force, false);
 BENCHMARK_CAPTURE(BM_Rk4Step, thrusters, true);
+
+void BM_RemusStep(benchmark::State& state, const std::string& name) {
+  const scenario::VehicleInfo info = Vehicle(name);
+  const auto plant = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(info.params),
+                                                  info.default_actuation, ConstantCurrentEnvironment());
+  auto act_state = plant->actuation().CreateState();
+  auto env_state = plant->environment().CreateState(1);
+  Vector6 nu;
+  nu << 2.5, 0.05, -0.03, 0.02, 0.04, 0.06;
+  Vector6 tau;
+  tau << 30.0, 0.0, 0.0, 0.0, 1.5, -0.8;
+  const Eigen::VectorXd x0 = PlantState(*plant, Vector3(1.0, -2.0, 10.0), Vector3(0.05, -0.1, 0.8), nu);
+  Eigen::VectorXd x = x0;
+  const int n = plant->num_states();
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), tmp(n);
+  auto f = [&](double t, const Eigen::VectorXd& xs, Eigen::VectorXd* xd) {
+    plant->Derivative(t, xs, *act_state, env_state, xd);
+  };
+  const double h = 0.01;
+  double t = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    plant->actuation().SetCommand(t, tau, x.segment<6>(7), act_state.get());
+    sim::Rk4Step(f, t, h, &x, &k1, &k2, &k3, &k4, &tmp);
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+    t += h;
+    if (++steps == 1000) {  // stay near the operating point
+      x = x0;
+      t = 0.0;
+      steps = 0;
+    }
+  }
+  state.counters["states"] = static_cast<double>(n);
+}
+BENCHMARK_CAPTURE(BM_RemusStep, remus100, std::string("remus100"));
+BENCHMARK_CAPTURE(BM_RemusStep, remus100_full, std::string("remus100_full"));
+BENCHMARK_CAPTURE(BM_RemusStep, remus100_fins, std::string("remus100_fins"));
 
 void BM_ActuationSetCommand(benchmark::State& state, bool thrusters) {
   const scenario::VehicleInfo info = Vehicle("bluerov2_heavy");
