@@ -102,6 +102,34 @@ std::vector<ParamIssue> CheckVehicleParams(const VehicleParams& p) {
   for (const HydroTerm& t : p.hydro_terms) {
     if (!std::isfinite(t.coeff)) issues.push_back({"damping.terms", "term " + t.name + " is not finite"});
   }
+  // The optional hull terms (HullTerms): every number physical, the strip count usable.
+  const HullTerms& h = p.hull;
+  auto positive = [&](const char* key, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) {
+      issues.push_back({std::string("damping.hull.") + key, "must be a finite number > 0 (got " + FormatNumber(v, 6) + ")"});
+    }
+  };
+  if (h.fade_dofs.bits != 0u && !(std::isfinite(h.fade_rate) && h.fade_rate >= 0.0)) {
+    issues.push_back({"damping.hull.linear_fade.rate", "must be a finite number >= 0 (1/(m/s); PVS uses 3)"});
+  }
+  if (h.lift_drag) {
+    positive("lift_drag.density", h.ld_density);
+    positive("lift_drag.span", h.ld_span);
+    positive("lift_drag.area", h.ld_area);
+    positive("lift_drag.oswald", h.ld_oswald);
+    if (!(std::isfinite(h.ld_cd0) && h.ld_cd0 >= 0.0)) {
+      issues.push_back({"damping.hull.lift_drag.cd0", "must be a finite number >= 0"});
+    }
+  }
+  if (h.cross_flow) {
+    positive("cross_flow.density", h.cf_density);
+    positive("cross_flow.length", h.cf_length);
+    positive("cross_flow.draft", h.cf_draft);
+    positive("cross_flow.cd_2d", h.cf_cd2d);
+    if (h.cf_intervals < 1 || h.cf_intervals > 1000) {
+      issues.push_back({"damping.hull.cross_flow.intervals", "must be an integer in [1, 1000] (PVS uses 20)"});
+    }
+  }
   if (!p.r_g.allFinite() || !p.r_b.allFinite()) {
     issues.push_back({"restoring", "r_g and r_b must be finite"});
   }

@@ -91,27 +91,16 @@ model::VehicleParams ToVehicleParams(const VehicleConfig& c, const SourceMap& ma
     }
     p.hydro_terms.push_back(h);
   }
-  if (c.damping.hull) {
+  if (c.damping.hull) {  // values are checked with the rest of the physics (model::CheckVehicleParams)
     const HullConfig& h = *c.damping.hull;
     const std::string hp = Join(root, "damping.hull");
-    auto positive = [&](const std::string& key, double v) {
-      if (!(std::isfinite(v) && v > 0.0)) map.Fail(hp + "." + key, "must be a finite number > 0");
-    };
     if (h.linear_fade) {
       p.hull.fade_dofs = ParseDofList(h.linear_fade->dofs, map, hp + ".linear_fade.dofs");
       if (p.hull.fade_dofs.bits == 0u) map.Fail(hp + ".linear_fade.dofs", "list at least one DOF (e.g. [surge, sway])");
-      if (!(std::isfinite(h.linear_fade->rate) && h.linear_fade->rate >= 0.0)) {
-        map.Fail(hp + ".linear_fade.rate", "must be a finite number >= 0 (1/(m/s); PVS uses 3)");
-      }
       p.hull.fade_rate = h.linear_fade->rate;
     }
     if (h.lift_drag) {
       const LiftDragConfig& l = *h.lift_drag;
-      positive("lift_drag.density", l.density);
-      positive("lift_drag.span", l.span);
-      positive("lift_drag.area", l.area);
-      positive("lift_drag.oswald", l.oswald);
-      if (!(std::isfinite(l.cd0) && l.cd0 >= 0.0)) map.Fail(hp + ".lift_drag.cd0", "must be a finite number >= 0");
       p.hull.lift_drag = true;
       p.hull.ld_density = l.density;
       p.hull.ld_span = l.span;
@@ -121,13 +110,6 @@ model::VehicleParams ToVehicleParams(const VehicleConfig& c, const SourceMap& ma
     }
     if (h.cross_flow) {
       const CrossFlowConfig& x = *h.cross_flow;
-      positive("cross_flow.density", x.density);
-      positive("cross_flow.length", x.length);
-      positive("cross_flow.draft", x.draft);
-      positive("cross_flow.cd_2d", x.cd_2d);
-      if (x.intervals < 1 || x.intervals > 1000) {
-        map.Fail(hp + ".cross_flow.intervals", "must be an integer in [1, 1000] (PVS uses 20)");
-      }
       p.hull.cross_flow = true;
       p.hull.cf_density = x.density;
       p.hull.cf_length = x.length;

@@ -269,6 +269,17 @@ TEST(HullTerms, PerturbationScalesTheLiftDragAndCrossFlowForces) {
   EXPECT_NEAR(model::HullForce(q_cf, p.D_lin, nu)[1], factors[1].second * model::HullForce(only_cf, p.D_lin, nu)[1], 1e-9);
 }
 
+TEST(HullTerms, TheLibraryRefusesUnusableHullTermsBuiltInCode) {
+  model::VehicleParams p = HullOnly();
+  p.hull.cf_intervals = 0;  // would divide by zero in the strip sum
+  p.hull.ld_area = -0.2;
+  const auto issues = model::CheckVehicleParams(p);
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0].key, "damping.hull.lift_drag.area");
+  EXPECT_EQ(issues[1].key, "damping.hull.cross_flow.intervals");
+  EXPECT_THROW(model::VehicleModel{p}, Error);
+}
+
 TEST(HullTerms, BadValuesAreRefusedAtTheirKey) {
   const std::string base = R"(name: hull_bad
 description: "x"
