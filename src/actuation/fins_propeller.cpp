@@ -250,6 +250,8 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
   names_.push_back("propeller.rpm");
   for (int i = 0; i < k; ++i) names_.push_back(f_name(i) + ".angle_deg");
   for (int j = 0; j < 6; ++j) names_.push_back("residual_" + std::string(kDofNames[j]));
+  actuator_names_.push_back("propeller");
+  for (int i = 0; i < k; ++i) actuator_names_.push_back(f_name(i));
 
   // ---- pure-DOF ranges at the design speed: bisection on the allocation's saturation ----
   for (int j = 0; j < 6; ++j) {
@@ -282,6 +284,29 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
 }
 
 std::string FinsPropellerActuation::f_name(int i) const { return s_.fins[static_cast<std::size_t>(i)].name; }
+
+std::string FinsPropellerActuation::StuckRefusal(int i, std::optional<double> value) const {
+  if (!value) return "";
+  if (i == 0) {
+    const double lim = s_.propeller.n_max_rpm;
+    if (std::abs(*value) > lim) {
+      return "the propeller cannot stick at " + FormatNumber(*value, 6) + " rpm: its speed is limited to +-" +
+             FormatNumber(lim, 6) + " rpm (propeller.n_max_rpm)";
+    }
+    return "";
+  }
+  const FinSpec& f = s_.fins[static_cast<std::size_t>(i - 1)];
+  if (std::abs(*value) > f.max_angle) {
+    return "fin '" + f.name + "' cannot stick at " + FormatNumber(*value, 6) + " rad: its angle is limited to +-" +
+           FormatNumber(f.max_angle, 6) + " rad (max_angle; the value is in radians)";
+  }
+  return "";
+}
+
+void FinsPropellerActuation::SetActuatorPosition(int i, double value, double* x_act) const {
+  // State 0 is the propeller speed in rev/s, states 1.. the fin angles in rad.
+  x_act[i] = i == 0 ? value / 60.0 : value;
+}
 
 void FinsPropellerActuation::PropellerForces(double n, double v_a, double* thrust, double* torque) const {
   const PropellerSpec& p = s_.propeller;
@@ -337,20 +362,24 @@ void FinsPropellerActuation::FinColumns(int i, const Vector3& e, Column* lift, C
   drag->tail<3>() = r.cross(Vector3(-e));
 }
 
-Vector6 FinsPropellerActuation::Force(double n, const double* delta, const Vector6& nu_r, double* inputs) const {
+Vector6 FinsPropellerActuation::Force(double n, const double* delta, const Vector6& nu_r, double* inputs,
+                                      const ActuatorFault* faults) const {
   const PropellerSpec& p = s_.propeller;
   const Vector3 v = nu_r.head<3>();
   const Vector3 w = nu_r.tail<3>();
   const double v_a = (1.0 - p.wake_fraction) * v.norm();
   double x_p = 0.0, k_p = 0.0;
   PropellerForces(n, v_a, &x_p, &k_p);
-  const double thrust = (1.0 - p.thrust_deduction) * x_p;
+  // A fault's effectiveness scales the propeller's thrust and torque, a fin's lift and drag
+  // (actuators: propeller, then the fins; docs/faults.md §2).
+  const double g_prop = faults ? faults[0].effectiveness : 1.0;
+  const double thrust = g_prop * (1.0 - p.thrust_deduction) * x_p;
   Vector6 tau = thrust * prop_col_;
   int c = 0;
   if (inputs) inputs[c] = thrust;
   ++c;
   if (roll_input_) {
-    const double roll = p.roll_torque_factor * k_p;
+    const double roll = g_prop * p.roll_torque_factor * k_p;
     tau[3] += roll;
     if (inputs) inputs[c] = roll;
     ++c;
@@ -362,8 +391,9 @@ Vector6 FinsPropellerActuation::Force(double n, const double* delta, const Vecto
     const Vector3 vf = local ? Vector3(v + w.cross(f.position)) : v;
     const FinFlow fl = Flow(i, vf);
     const double alpha = delta[i] + fl.alpha0;
-    const double lift = fl.q * f.area * f.lift_slope * Clamp(alpha, stall_[i]);
-    const double drag = fl.q * f.area * kd_[i] * alpha * alpha;
+    const double g = faults ? faults[1 + i].effectiveness : 1.0;
+    const double lift = g * fl.q * f.area * f.lift_slope * Clamp(alpha, stall_[i]);
+    const double drag = g * fl.q * f.area * kd_[i] * alpha * alpha;
     Column cl, cd;
     FinColumns(i, fl.e, &cl, &cd);
     tau += lift * cl;
@@ -504,7 +534,13 @@ void FinsPropellerActuation::Evaluate(const double* x_act, const ActuationState&
                              rate_[i]);
     delta[i] = Clamp(x_act[1 + i], lim_[i]);
   }
-  *tau_applied = Force(n, delta.data(), nu_r, channel_out);
+  if (!s.faults.empty()) {
+    // A stuck actuator's position state does not move (actuators: propeller, then the fins).
+    for (int i = 0; i <= k; ++i) {
+      if (s.faults[static_cast<std::size_t>(i)].stuck) x_act_dot[i] = 0.0;
+    }
+  }
+  *tau_applied = Force(n, delta.data(), nu_r, channel_out, s.faults.empty() ? nullptr : s.faults.data());
   if (channel_out) {
     double* ch = channel_out + first_rpm_channel_;
     ch[0] = 60.0 * n;

@@ -135,10 +135,17 @@ void GeneralizedForceActuation::Evaluate(const double*, const ActuationState& st
                                          Vector6* tau_applied, double* channel_out) const {
   const auto& s = static_cast<const GfState&>(state);
   *tau_applied = s.held;
+  if (!s.faults.empty()) {
+    // A fault keeps the fraction `effectiveness` of the DOF's force (actuators = actuated DOFs).
+    int k = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (p_.actuated.has(i)) (*tau_applied)[i] *= s.faults[static_cast<std::size_t>(k++)].effectiveness;
+    }
+  }
   if (channel_out) {
     int k = 0;
     for (int i = 0; i < 6; ++i) {
-      if (p_.actuated.has(i)) channel_out[k++] = s.held[i];
+      if (p_.actuated.has(i)) channel_out[k++] = (*tau_applied)[i];
     }
   }
 }

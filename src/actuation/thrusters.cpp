@@ -211,6 +211,7 @@ ThrusterActuation::ThrusterActuation(ThrusterParams p) : p_(std::move(p)) {
     f_max_[i] = s.f_max;
     inv_w_[i] = 1.0 / (p_.weights.empty() ? 1.0 : p_.weights[i]);
     names_.push_back(s.name);
+    thruster_names_.push_back(s.name);
   }
   if (command_channels_) {
     for (int i = 0; i < n; ++i) names_.push_back(p_.thrusters[i].name + ".cmd");
@@ -610,6 +611,9 @@ void ThrusterActuation::Evaluate(const double* x_act, const ActuationState& stat
         break;
       }
     }
+    // A fault keeps the fraction `effectiveness` of the thrust; the thruster's own state (speed,
+    // inflow) goes on as commanded.
+    if (!s.faults.empty()) f *= s.faults[static_cast<std::size_t>(i)].effectiveness;
     tau += T_.col(i) * f;
     if (channel_out) {
       channel_out[i] = f;

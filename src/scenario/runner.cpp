@@ -47,6 +47,24 @@ sim::ProgressFn MakeProgress(std::ostream* os, const std::string& label) {
 
 void WriteText(const fs::path& p, const std::string& text) { output::WriteTextFile(p, text); }
 
+/// events.csv of a run (docs/faults.md §4): one row per fault onset or end.
+std::string EventsCsv(const RunSummary& r) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "t,event,fault,type,target,description\n";
+  for (const auto& e : r.events) {
+    os << e.t << ',' << e.event << ',' << e.fault << ',' << e.type << ',' << e.target << ",\"" << e.description
+       << "\"\n";
+  }
+  return os.str();
+}
+
+/// A scenario with faults writes events.csv beside each run's metrics.json (also when the run
+/// ended before the first onset: the file then has its header only).
+void MaybeWriteEvents(const Scenario& s, const RunSummary& r, const fs::path& dir) {
+  if (!s.spec().simulation.faults.empty()) WriteText(dir / "events.csv", EventsCsv(r));
+}
+
 }  // namespace
 
 output::Json RunSummaryJson(const RunSummary& r) {
@@ -67,6 +85,20 @@ output::Json RunSummaryJson(const RunSummary& r) {
   j.Set("t_end", r.t_end);
   j.Set("steps", static_cast<unsigned long long>(r.steps));
   j.Set("metrics", m);
+  if (!r.events.empty()) {
+    output::Json ev = output::Json::Array();
+    for (const auto& e : r.events) {
+      output::Json x = output::Json::Object();
+      x.Set("t", e.t);
+      x.Set("event", e.event);
+      x.Set("fault", static_cast<long long>(e.fault));
+      x.Set("type", e.type);
+      x.Set("target", e.target);
+      x.Set("description", e.description);
+      ev.Push(x);
+    }
+    j.Set("events", ev);
+  }
   // Machine- and load-dependent, like the compute_ns metrics.
   output::Json res = output::Json::Object();
   res.Set("wall_s", r.wall_seconds);
@@ -168,6 +200,12 @@ RunSummary SummaryOf(const RunSetup& setup, const sim::RunResult& r, double wall
   sum.t_end = r.t_end;
   sum.steps = r.steps;
   sum.wall_seconds = wall;
+  const auto& faults = setup.simulator->faults().faults();
+  for (const sim::FaultEvent& e : r.events) {
+    const sim::Fault& f = faults.at(static_cast<std::size_t>(e.fault));
+    sum.events.push_back({e.t, e.onset ? "onset" : "end", e.fault, std::string(EnumName(f.type)), f.target_name,
+                          f.Describe()});
+  }
   return sum;
 }
 
@@ -322,6 +360,7 @@ RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir
   sim::Log plot_log;
   RunSummary sum = RunOne(s, i, opt, stage.dir(), out_dir, &plot_log);
   WriteText(stage.dir() / "metrics.json", RunSummaryJson(sum).Dump(2) + "\n");
+  MaybeWriteEvents(s, sum, stage.dir());
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
   MaybePlot(s, {{sum.controller, &plot_log}}, stage.dir() / "plots", s.name() + " / " + sum.controller, opt);
   stage.Commit();
@@ -337,6 +376,7 @@ std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_d
     fs::create_directories(d);
     sums.push_back(RunOne(s, i, opt, d, out_dir, &plot_logs[i]));
     WriteText(d / "metrics.json", RunSummaryJson(sums.back()).Dump(2) + "\n");
+    MaybeWriteEvents(s, sums.back(), d);
   }
   output::Json all = output::Json::Object();
   all.Set("scenario", s.name());

@@ -4,6 +4,7 @@
 #include "uvtrack/scenario/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <type_traits>
@@ -320,6 +321,7 @@ ScenarioSpec ReadSpec(YAML::Node root, const std::string& label, const fs::path&
   } catch (const Error& e) {
     map.Fail("sensors", e.what());
   }
+  spec.simulation.faults = cfg.faults;
   spec.environment = cfg.environment;
   spec.reference = cfg.reference;
   spec.initial_state = cfg.initial_state;
@@ -380,6 +382,13 @@ std::shared_ptr<const Scenario::Impl> BuildImpl(ScenarioSpec spec) {
     map.Fail(where, "the reference is computed only up to t = " + std::to_string(impl->reference->horizon()) +
                         " s but the run lasts simulation.duration = " + std::to_string(s.simulation.duration) +
                         " s; make the trajectory's duration at least the run's (or shorten the run)");
+  }
+  try {
+    const sim::FaultSchedule check(s.simulation.faults, *impl->actuation, s.simulation.duration);
+    (void)check;
+  } catch (const Error& e) {
+    if (e.located()) throw;
+    map.Fail(e.key().empty() ? "faults" : e.key(), e.message());
   }
   impl->plant_system = std::make_shared<sim::Plant>(std::make_shared<model::VehicleModel>(impl->plant),
                                                     impl->actuation, impl->environment);
@@ -519,6 +528,7 @@ std::string Scenario::ResolvedYaml() const {
     cfg.controllers[i].spec = s.controllers[i].spec;
   }
   cfg.simulation = s.simulation;
+  cfg.faults = s.simulation.faults;
   cfg.initial_state = s.initial_state;
   cfg.seed = s.seed;
   cfg.perturbation = s.perturbation;
@@ -591,6 +601,17 @@ std::vector<std::string> Scenario::EffectSummary() const {
     out.push_back(os.str());
   } else {
     out.push_back("sensors: off (controller sees the true state)");
+  }
+  if (s.simulation.faults.empty()) {
+    out.push_back("faults: none");
+  } else {
+    const sim::FaultSchedule schedule(s.simulation.faults, *impl_->actuation, s.simulation.duration);
+    std::string fs;
+    for (const auto& f : schedule.faults()) {
+      fs += (fs.empty() ? "" : "; ") + f.Describe() + " from t = " + FormatNumber(f.at, 6) + " s" +
+            (std::isfinite(f.until) ? " to " + FormatNumber(f.until, 6) + " s" : std::string());
+    }
+    out.push_back("faults: " + fs);
   }
   out.push_back("current: " + std::string(impl_->environment->current().type()));
   const std::size_t n_dist = s.environment.disturbances.size();

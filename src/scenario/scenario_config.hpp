@@ -126,6 +126,7 @@ struct ScenarioConfig {
   std::optional<std::string> actuation_file;  ///< a name in <data>/vehicles/actuation/ or a path
   YAML::Node actuation_overrides;             ///< partial actuation mapping merged into the file's
   SensorsConfig sensors;
+  std::vector<sim::FaultSpec> faults;  ///< scheduled faults (docs/faults.md)
   reference::ReferenceSpec reference;  ///< the library's own spec (reference/registry.hpp)
   std::vector<ControllerEntryConfig> controllers;
   /// control_period and log_period 0 = not given: they default to dt and control_period.
@@ -146,6 +147,7 @@ struct ScenarioConfig {
     a->Visit("actuation_file", &actuation_file);
     a->Visit("actuation_overrides", &actuation_overrides);
     a->Visit("sensors", &sensors);
+    a->Visit("faults", &faults);
     a->Visit("reference", &reference, kRequired);
     a->Visit("controllers", &controllers, kRequired);
     a->Visit("simulation", &simulation, kRequired);

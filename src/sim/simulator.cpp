@@ -29,6 +29,30 @@ long StepsPer(double period, double dt, const char* what) {
 
 bool HasLockedRotation(DofMask m) { return m.has(3) || m.has(4) || m.has(5); }
 
+/// True once the plant step t has reached the scheduled time `when` (the sensors' slack for
+/// rounding of k dt).
+bool Reached(double t, double when) { return t >= when - 1e-9 * std::max(1.0, std::abs(when)); }
+
+/// The reading of a sensor group in a measured state.
+Vector3 GroupValue(const control::MeasuredState& m, int group) {
+  switch (static_cast<SensorGroup>(group)) {
+    case SensorGroup::kPosition: return m.p_N;
+    case SensorGroup::kAttitude: return m.rpy;
+    case SensorGroup::kAngularRate: return m.nu.tail<3>();
+    case SensorGroup::kLinearVelocity: return m.nu.head<3>();
+  }
+  return Vector3::Zero();
+}
+
+void SetGroupValue(control::MeasuredState* m, int group, const Vector3& v) {
+  switch (static_cast<SensorGroup>(group)) {
+    case SensorGroup::kPosition: m->p_N = v; break;
+    case SensorGroup::kAttitude: m->rpy = v; break;
+    case SensorGroup::kAngularRate: m->nu.tail<3>() = v; break;
+    case SensorGroup::kLinearVelocity: m->nu.head<3>() = v; break;
+  }
+}
+
 /// MemAvailable of /proc/meminfo in bytes; 0 when it cannot be read (no check then).
 std::uint64_t AvailableMemoryBytes() {
   std::ifstream in("/proc/meminfo");
@@ -141,6 +165,7 @@ Simulator::Simulator(std::shared_ptr<const Plant> plant, std::shared_ptr<const r
   control_every_ = StepsPer(config_.control_period, config_.dt, "controller period");
   log_every_ = config_.log_period > 0.0 ? StepsPer(config_.log_period, config_.dt, "log period") : control_every_;
   n_steps_ = std::lround(config_.duration / config_.dt);
+  faults_ = FaultSchedule(config_.faults, plant_->actuation(), config_.duration);
   const control::PreviewRequest pr = controller_->preview();
   if (pr.samples < 0 || (pr.samples > 0 && !(std::isfinite(pr.spacing) && pr.spacing > 0.0))) {
     throw Error("controller '" + std::string(controller_->type()) +
@@ -202,6 +227,18 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
   const bool sensing = sensors_.enabled();
   std::unique_ptr<sensors::SensorState> sensor_state = sensing ? sensors_.CreateState(seed) : nullptr;
 
+  // ---- scheduled faults (docs/faults.md): per-run flags, the held readings of dropouts ----
+  const std::vector<Fault>& faults = faults_.faults();
+  const bool faulting = !faults.empty();
+  std::vector<char> fault_active(faults.size(), 0), fault_ended(faults.size(), 0), fault_capture(faults.size(), 0);
+  std::vector<Vector3> fault_held(faults.size(), Vector3::Zero());
+  act_state->faults.assign(faults_.has_actuator_faults() ? static_cast<std::size_t>(faults_.num_actuators()) : 0,
+                           actuation::ActuatorFault{});
+  result_ptr->events.clear();
+  result_ptr->events.reserve(faults_.max_events());
+  int faults_active = 0, sensor_faults_active = 0;
+  control::MeasuredState faulty;  // what the controller receives under sensor faults
+
   // ---- log columns ----
   // Columns are laid out on a fresh log; a reused result with the same columns keeps its memory.
   Log fresh;
@@ -257,8 +294,10 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
   const int c_tel = fresh.num_columns();
   for (const auto& name : tel_names) fresh.AddColumn("tel." + name);
   const int c_status = controller_->reports_status() ? fresh.AddColumn("control_status") : -1;
+  const int c_faults = faulting ? fresh.AddColumn("faults_active") : -1;
   int c_meas = -1;
-  if (sensing) {
+  const bool log_meas = sensing || faults_.has_sensor_faults();
+  if (log_meas) {
     for (int i = 0; i < 6; ++i) {
       const int c = fresh.AddColumn("meas." + std::string(kEtaNames[i]));
       if (i == 0) c_meas = c;
@@ -313,7 +352,7 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
       meas.q_NB = q;
       meas.R_NB = q.toRotationMatrix();
       // Euler angles only where they are read: controller, log, or the locked-rotation guard.
-      if (control_due || log_due || sensing || HasLockedRotation(locked)) {
+      if (control_due || log_due || sensing || faults_.has_sensor_faults() || HasLockedRotation(locked)) {
         meas.rpy = math::EulerFromRotation(meas.R_NB);
       }
       meas.nu = x.segment<6>(kNu);
@@ -348,9 +387,77 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
     }
     if (result.status != RunStatus::kReachedEnd) break;
 
+    // ---- faults: onsets and ends due at this step (between plant steps) ----
+    if (faulting) {
+      bool actuators_changed = false;
+      for (std::size_t j = 0; j < faults.size(); ++j) {
+        const Fault& fl = faults[j];
+        if (!fault_active[j] && !fault_ended[j] && Reached(t, fl.at)) {
+          fault_active[j] = 1;
+          ++faults_active;
+          result.events.push_back({t, static_cast<int>(j), true});
+          if (fl.actuator_fault) {
+            actuators_changed = true;
+            if (fl.type == FaultSpec::Type::kStuck && fl.value) {
+              act_model.SetActuatorPosition(fl.target, *fl.value, x.data() + kAct);
+            }
+          } else {
+            ++sensor_faults_active;
+            fault_capture[j] = 1;  // a dropout holds the reading of this step
+          }
+        }
+        if (fault_active[j] && Reached(t, fl.until)) {
+          fault_active[j] = 0;
+          fault_ended[j] = 1;
+          --faults_active;
+          result.events.push_back({t, static_cast<int>(j), false});
+          if (fl.actuator_fault) {
+            actuators_changed = true;
+          } else {
+            --sensor_faults_active;
+          }
+        }
+      }
+      if (actuators_changed) {
+        for (auto& af : act_state->faults) af = actuation::ActuatorFault{};
+        for (std::size_t j = 0; j < faults.size(); ++j) {
+          if (!fault_active[j] || !faults[j].actuator_fault) continue;
+          auto& af = act_state->faults[static_cast<std::size_t>(faults[j].target)];
+          if (faults[j].type == FaultSpec::Type::kStuck) {
+            af.stuck = true;
+          } else {
+            af.effectiveness *= faults[j].factor;
+          }
+        }
+      }
+    }
+
     // ---- sensors: sample the true state on each group's grid, hold in between ----
     if (sensing) sensors_.Sample(t, sensors::TrueState{meas.p_N, meas.rpy, meas.nu}, sensor_state.get());
-    const control::MeasuredState& sensed = sensing ? sensor_state->held : meas;
+    const control::MeasuredState* sensed_ptr = sensing ? &sensor_state->held : &meas;
+    if (sensor_faults_active > 0) {
+      // Sensor faults act on the reading, in the order the faults are listed.
+      faulty = *sensed_ptr;
+      bool attitude_changed = false;
+      for (std::size_t j = 0; j < faults.size(); ++j) {
+        const Fault& fl = faults[j];
+        if (!fault_active[j] || fl.actuator_fault) continue;
+        if (fl.type == FaultSpec::Type::kSensorDropout) {
+          if (fault_capture[j]) fault_held[j] = GroupValue(faulty, fl.target);
+          SetGroupValue(&faulty, fl.target, fault_held[j]);
+        } else {
+          SetGroupValue(&faulty, fl.target, GroupValue(faulty, fl.target) + fl.bias);
+        }
+        fault_capture[j] = 0;
+        attitude_changed = attitude_changed || fl.target == static_cast<int>(SensorGroup::kAttitude);
+      }
+      if (attitude_changed) {
+        faulty.q_NB = math::QuaternionFromEuler(faulty.rpy);
+        faulty.R_NB = faulty.q_NB.toRotationMatrix();
+      }
+      sensed_ptr = &faulty;
+    }
+    const control::MeasuredState& sensed = *sensed_ptr;
 
     // ---- control (zero-order hold) ----
     if (control_due) {
@@ -410,7 +517,8 @@ void Simulator::RunImpl(const InitialState& x0, std::uint64_t seed, RunResult* r
       log.Set(row, c_stage, ref_row.stage);
       for (std::size_t i = 0; i < telemetry.size(); ++i) log.Set(row, c_tel + static_cast<int>(i), telemetry[i]);
       if (c_status >= 0) log.Set(row, c_status, static_cast<double>(static_cast<int>(out.status)));
-      if (sensing) {
+      if (c_faults >= 0) log.Set(row, c_faults, static_cast<double>(faults_active));
+      if (log_meas) {
         const Vector6 eta_m = sensed.eta();
         for (int i = 0; i < 6; ++i) {
           log.Set(row, c_meas + i, eta_m[i]);

@@ -40,6 +40,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <set>
@@ -855,6 +856,60 @@ TEST_P(ActuationConformance, ZeroCommandGivesZeroForce) {
       EXPECT_LE(std::abs(tau[j]), std::max(tol, c_.settled_force_tolerance[j]))
           << "trial " << trial << ": tau = " << tau.transpose();
     }
+  }
+}
+
+// Scheduled faults (docs/faults.md §2) through ActuationState::faults: every actuation names its
+// actuators (non-empty, unique); faults with effectiveness 1 change nothing, bit for bit; every
+// actuator failed gives exactly zero force; a stuck actuator's state derivatives are zero where
+// the actuation says it can stick, and a stuck position set by SetActuatorPosition is kept.
+TEST_P(ActuationConformance, FaultsAreAppliedInTheActuationsOwnPhysics) {
+  const auto& names = a().actuator_names();
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  std::mt19937_64 rng(7);
+  Runner healthy(a(), c_.period, c_.nu_r), unit(a(), c_.period, c_.nu_r), failed(a(), c_.period, c_.nu_r);
+  unit.state().faults.assign(names.size(), ActuatorFault{});
+  failed.state().faults.assign(names.size(), ActuatorFault{0.0, false});
+  Vector6 t_h, t_u, t_f;
+  for (int k = 0; k < 20; ++k) {
+    const Vector6 cmd = RandomCommand(a(), &rng);
+    for (Runner* r : {&healthy, &unit, &failed}) {
+      r->Command(k * c_.period, cmd);
+      r->Advance();
+    }
+    healthy.Output(&t_h, nullptr);
+    unit.Output(&t_u, nullptr);
+    failed.Output(&t_f, nullptr);
+    ASSERT_TRUE(t_u == t_h) << "sample " << k << ": " << t_u.transpose() << " vs " << t_h.transpose();
+    ASSERT_EQ(t_f.cwiseAbs().maxCoeff(), 0.0) << "sample " << k << ": " << t_f.transpose();
+  }
+  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
+    if (!a().StuckRefusal(i, std::nullopt).empty()) continue;
+    SCOPED_TRACE(names[static_cast<std::size_t>(i)]);
+    auto state = a().CreateState();
+    state->faults.assign(names.size(), ActuatorFault{});
+    state->faults[static_cast<std::size_t>(i)].stuck = true;
+    std::vector<double> x(static_cast<std::size_t>(a().num_states()) + 1, 0.0), xd(x.size(), 0.0), xd_free(x.size(), 0.0);
+    a().InitialStates(x.data());
+    a().SetCommand(0.0, 3.0 * a().tau_max(), c_.nu_r, state.get());
+    auto free_state = a().CreateState();
+    a().SetCommand(0.0, 3.0 * a().tau_max(), c_.nu_r, free_state.get());
+    Vector6 tau;
+    a().Evaluate(x.data(), *state, c_.nu_r, xd.data(), &tau, nullptr);
+    a().Evaluate(x.data(), *free_state, c_.nu_r, xd_free.data(), &tau, nullptr);
+    // The stuck actuator's own state stops; some state moved in the free run.
+    double moved = 0.0;
+    for (int j = 0; j < a().num_states(); ++j) moved += std::abs(xd_free[static_cast<std::size_t>(j)]);
+    EXPECT_GT(moved, 0.0);
+    int changed = 0;
+    for (int j = 0; j < a().num_states(); ++j) {
+      if (xd[static_cast<std::size_t>(j)] != xd_free[static_cast<std::size_t>(j)]) {
+        ++changed;
+        EXPECT_EQ(xd[static_cast<std::size_t>(j)], 0.0) << "state " << j;
+      }
+    }
+    EXPECT_LE(changed, 1);
   }
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,11 +37,23 @@ struct ActuationConstraints {
   int num_inputs() const { return static_cast<int>(B.cols()); }
 };
 
+/// The fault an actuator is under at present (scheduled faults, docs/faults.md).
+struct ActuatorFault {
+  double effectiveness = 1.0;  ///< fraction of the actuator's force that remains (0: failed)
+  bool stuck = false;          ///< its position state does not move (fins, propeller)
+};
+
 /// Per-run discrete state of an actuation model (held commands, rate-limiter memory, ...).
 struct ActuationState {
   virtual ~ActuationState() = default;
   /// True when the last SetCommand() had to saturate (any channel at a limit).
   bool saturated = false;
+  /// Per actuator (Actuation::actuator_names()), the faults in force; empty when the run
+  /// schedules no actuator fault (then Evaluate() skips every fault branch). Sized by the
+  /// simulator when the run starts and changed by it only between plant steps, so all four RK4
+  /// stages of a step see the same faults. SetCommand() does not read it: the allocation is not
+  /// told about faults.
+  std::vector<ActuatorFault> faults;
 };
 
 class Actuation {
@@ -77,8 +90,29 @@ class Actuation {
   /// Must not allocate.
   virtual void SetCommand(double t, const Vector6& tau_cmd, const Vector6& nu, ActuationState* state) const = 0;
 
+  /// The physical actuators a scheduled fault can target (docs/faults.md §2): generalized force:
+  /// its actuated DOFs (X, Y, Z, K, M, N); thrusters: each thruster's name; fins_propeller:
+  /// `propeller` then each fin's name. Fixed for the actuation's lifetime.
+  virtual const std::vector<std::string>& actuator_names() const = 0;
+  /// Empty when actuator i (of actuator_names()) can be stuck, at its present position or at
+  /// `value`; otherwise what is wrong, for the message (no position state; value out of range).
+  virtual std::string StuckRefusal(int i, std::optional<double> value) const {
+    (void)i;
+    (void)value;
+    return "a " + std::string(type()) + " actuation's actuators have no position that could stick; use "
+           "'effectiveness' or 'failed'";
+  }
+  /// Puts actuator i's position state at `value` (fins: rad, propeller: rpm), for a stuck fault
+  /// with a value; the simulator calls it at the onset. Only when StuckRefusal(i, value) is empty.
+  virtual void SetActuatorPosition(int i, double value, double* x_act) const {
+    (void)i;
+    (void)value;
+    (void)x_act;
+  }
+
   /// Continuous part: derivatives of the actuator states, the applied generalized force and, when
-  /// `channel_out` is not null, the applied value of each channel. Must not allocate.
+  /// `channel_out` is not null, the applied value of each channel. Applies state.faults when it is
+  /// not empty (docs/faults.md §2). Must not allocate.
   virtual void Evaluate(const double* x_act, const ActuationState& state, const Vector6& nu_r,
                         double* x_act_dot, Vector6* tau_applied, double* channel_out) const = 0;
 };

@@ -197,6 +197,13 @@ class FinsPropellerActuation final : public Actuation {
   /// the command minus what the allocation expects its held commands to produce once settled, at
   /// the sensed velocity of the last SetCommand).
   const std::vector<std::string>& channel_names() const override { return names_; }
+  /// `propeller`, then each fin's name (docs/faults.md §2).
+  const std::vector<std::string>& actuator_names() const override { return actuator_names_; }
+  /// Every actuator can be stuck (a position state each); a value must be inside the limits
+  /// (propeller: |rpm| <= n_max_rpm; fin: |rad| <= max_angle).
+  std::string StuckRefusal(int i, std::optional<double> value) const override;
+  /// Propeller: value in rpm; fin: in rad.
+  void SetActuatorPosition(int i, double value, double* x_act) const override;
   /// 1 + number of fins: propeller speed n (rev/s), then each fin angle (rad).
   int num_states() const override { return 1 + num_fins(); }
   std::unique_ptr<ActuationState> CreateState() const override;
@@ -219,7 +226,9 @@ class FinsPropellerActuation final : public Actuation {
   double InvertThrust(double thrust, double v_a) const;
   /// The generalized force at relative velocity nu_r with propeller speed n (rev/s) and fin
   /// angles delta (rad); `inputs` (size num_inputs()) receives the input values when not null.
-  Vector6 Force(double n, const double* delta, const Vector6& nu_r, double* inputs) const;
+  /// `faults` (null: none), one per actuator (propeller, then the fins), scales their forces.
+  Vector6 Force(double n, const double* delta, const Vector6& nu_r, double* inputs,
+                const ActuatorFault* faults = nullptr) const;
 
   /// Result of the allocation (what SetCommand holds).
   struct Allocation {
@@ -254,6 +263,7 @@ class FinsPropellerActuation final : public Actuation {
   Vector6 tau_min_ = Vector6::Zero(), tau_max_ = Vector6::Zero();
   ActuationConstraints constraints_;
   int first_rpm_channel_ = 0;
+  std::vector<std::string> actuator_names_;
 };
 
 }  // namespace uvtrack::actuation

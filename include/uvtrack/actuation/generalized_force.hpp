@@ -68,6 +68,8 @@ class GeneralizedForceActuation final : public Actuation {
   /// where there is no rate limit), i.e. exactly what SetCommand enforces.
   const ActuationConstraints& constraints() const override { return constraints_; }
   const std::vector<std::string>& channel_names() const override { return names_; }
+  /// The actuated DOFs' force names (= the channels): a fault scales a DOF's force.
+  const std::vector<std::string>& actuator_names() const override { return names_; }
   int num_states() const override { return 0; }
   std::unique_ptr<ActuationState> CreateState() const override;
   void InitialStates(double*) const override {}

@@ -232,6 +232,8 @@ class ThrusterActuation final : public Actuation {
   /// after allocation, saturation and deadband, before the reversal gate (the paper's "commanded
   /// thrust" of Fig. 3), N.
   const std::vector<std::string>& channel_names() const override { return names_; }
+  /// The thrusters' names: a fault scales a thruster's thrust (failed: zero).
+  const std::vector<std::string>& actuator_names() const override { return thruster_names_; }
   /// True with propeller_speed, one_state or two_state dynamics or any reversal threshold > 0.
   bool has_command_channels() const { return command_channels_; }
   /// True when any thruster has a reversal threshold > 0.
@@ -305,6 +307,7 @@ class ThrusterActuation final : public Actuation {
 
   ThrusterParams p_;
   std::vector<std::string> names_;
+  std::vector<std::string> thruster_names_;
   DofMask actuated_;
   ConfigurationMatrix T_;
   AllocationMatrix P_;

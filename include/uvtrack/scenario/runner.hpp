@@ -33,6 +33,16 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double peak_rss_mib = 0.0;  ///< peak resident memory of the process after the run (run, compare)
   metrics::MetricSet metrics;
+  /// The scheduled faults' onsets and ends (docs/faults.md), in time order.
+  struct Event {
+    double t = 0.0;
+    std::string event;   ///< "onset" or "end"
+    int fault = 0;       ///< index in the scenario's `faults` list
+    std::string type;    ///< the fault's type (stuck, effectiveness, ...)
+    std::string target;  ///< actuator or sensor group
+    std::string description;
+  };
+  std::vector<Event> events;
 };
 
 /// Peak resident memory of this process so far (getrusage), MiB; NaN when unavailable.
@@ -48,7 +58,8 @@ metrics::MetricSet ScenarioMetrics(const Scenario& s, const sim::Log& log);
 /// diverged run ended before the metric window).
 RunSummary Summarize(const Scenario& s, const RunSetup& setup, const sim::RunResult& r, double wall_seconds);
 
-/// A run's metrics.json document (controller, type, status, reason, t_end, steps, metrics).
+/// A run's metrics.json document (controller, type, status, reason, t_end, steps, metrics, and
+/// `events` when the scenario schedules faults).
 output::Json RunSummaryJson(const RunSummary& r);
 
 /// `uvtrack run`: one controller; writes out_dir/{log.csv, metrics.json, resolved_scenario.yaml, plots/}.

@@ -153,7 +153,7 @@ struct ScenarioSpec {
   EnvironmentSpec environment;
   reference::ReferenceSpec reference;
   std::vector<ControllerEntry> controllers;
-  sim::SimulationConfig simulation;  ///< includes the sensor models
+  sim::SimulationConfig simulation;  ///< includes the sensor models and the faults (key `faults`)
   sim::InitialState initial_state;
   std::uint64_t seed = 1;
   MetricWindow metrics;
@@ -163,6 +163,7 @@ struct ScenarioSpec {
   void Serialize(A* a) {
     a->Visit("controllers", &controllers);
     a->Visit("simulation", &simulation);
+    a->Visit("faults", &simulation.faults);
     a->Visit("initial_state", &initial_state);
     a->Visit("seed", &seed);
     a->Visit("perturbation", &perturbation);

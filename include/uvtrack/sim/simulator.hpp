@@ -16,6 +16,7 @@
 #include "uvtrack/model/vehicle_model.hpp"
 #include "uvtrack/reference/reference.hpp"
 #include "uvtrack/sensors/sensors.hpp"
+#include "uvtrack/sim/faults.hpp"
 #include "uvtrack/sim/log.hpp"
 
 namespace uvtrack::sim {
@@ -33,6 +34,9 @@ struct SimulationConfig {
   /// true state). When enabled, the controller and the reference's stage switching receive the
   /// sampled, held, noisy state; the log keeps the true state and adds meas.<eta>, meas.<nu>.
   sensors::SensorParams sensors{};
+  /// Scheduled actuator and sensor faults (the scenario's `faults` list, docs/faults.md); the
+  /// Simulator validates them against its actuation and the duration.
+  std::vector<FaultSpec> faults{};
 
   /// The scenario's `simulation` section (the sensors are a section of their own).
   template <class A>
@@ -72,6 +76,8 @@ struct RunResult {
   double t_end = 0.0;
   std::size_t steps = 0;
   Log log;
+  /// The scheduled faults' onsets and ends, in time order (Simulator::faults() describes them).
+  std::vector<FaultEvent> events;
 };
 
 /// Plant = vehicle model + actuation + environment; evaluates the state derivative.
@@ -111,7 +117,8 @@ class LogSink {
 
 class Simulator {
  public:
-  /// Throws uvtrack::Error on inconsistent configuration (periods not multiples of dt, ...).
+  /// Throws uvtrack::Error on inconsistent configuration (periods not multiples of dt, ...; a
+  /// fault that does not fit the actuation or the run: Error::ForKey at "faults[i].<key>").
   Simulator(std::shared_ptr<const Plant> plant, std::shared_ptr<const reference::ReferenceGenerator> reference,
             std::shared_ptr<const control::Controller> controller, SimulationConfig config);
 
@@ -130,6 +137,7 @@ class Simulator {
 
   const SimulationConfig& config() const { return config_; }
   const sensors::SensorSuite& sensors() const { return sensors_; }
+  const FaultSchedule& faults() const { return faults_; }
   const Plant& plant() const { return *plant_; }
   const control::Controller& controller() const { return *controller_; }
   const reference::ReferenceGenerator& reference() const { return *reference_; }
@@ -143,6 +151,7 @@ class Simulator {
   std::shared_ptr<const control::Controller> controller_;
   SimulationConfig config_;
   sensors::SensorSuite sensors_;
+  FaultSchedule faults_;
   long control_every_ = 1;
   long log_every_ = 1;
   long n_steps_ = 0;
