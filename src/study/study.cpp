@@ -22,6 +22,7 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
 StudyContent RunStateTransformMpc(const StudyContext& ctx);
 StudyContent RunInnerOuterAtsmc(const StudyContext& ctx);
 StudyContent RunRemus100Manoeuvres(const StudyContext& ctx);
+StudyContent RunRemus100Faults(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -68,6 +69,12 @@ const std::vector<Entry>& Registry() {
         "issue 11: steady speed, turning circle, horizontal and vertical zig-zags on remus100, remus100_full and "
         "remus100_fins (propeller and fins through the allocation)"},
        internal::RunRemus100Manoeuvres},
+      {{"remus100-faults",
+        "Fault injection on the REMUS 100 with propeller and fins (Fossen's reference model) and the BlueROV2 Heavy",
+        "issue 11: which controllers (torpedo autopilot, seed-003 NTSMC, seed-004 adaptive backstepping) keep "
+        "tracking a helix under stuck or weakened fins, a weakened propeller, a position dropout, a heading bias; a "
+        "failed BlueROV2 thruster"},
+       internal::RunRemus100Faults},
   };
   return entries;
 }
