@@ -22,6 +22,7 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx);
 StudyContent RunStateTransformMpc(const StudyContext& ctx);
 StudyContent RunInnerOuterAtsmc(const StudyContext& ctx);
 StudyContent RunRemus100Manoeuvres(const StudyContext& ctx);
+StudyContent RunRemus100RealActuators(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -68,6 +69,12 @@ const std::vector<Entry>& Registry() {
         "issue 11: steady speed, turning circle, horizontal and vertical zig-zags on remus100, remus100_full and "
         "remus100_fins (propeller and fins through the allocation)"},
        internal::RunRemus100Manoeuvres},
+      {{"remus100-real-actuators",
+        "The seed-003, 004, 001 and 002 controllers on the REMUS 100 with Fossen's propeller and fins (PVS "
+        "remus100.py) against the same hull with a generalized force",
+        "issue 11: the papers' trajectories (seeds 003, 004 scaled to REMUS speed) and REMUS scenarios, and a "
+        "lawnmower survey, on remus100, remus100_full and remus100_fins: tracking, allocation residual, saturation"},
+       internal::RunRemus100RealActuators},
   };
   return entries;
 }
