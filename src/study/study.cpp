@@ -23,6 +23,7 @@ StudyContent RunStateTransformMpc(const StudyContext& ctx);
 StudyContent RunInnerOuterAtsmc(const StudyContext& ctx);
 StudyContent RunRemus100Manoeuvres(const StudyContext& ctx);
 StudyContent RunRemus100Faults(const StudyContext& ctx);
+StudyContent RunRemus100RealActuators(const StudyContext& ctx);
 }  // namespace internal
 
 namespace {
@@ -75,6 +76,12 @@ const std::vector<Entry>& Registry() {
         "tracking a helix under stuck or weakened fins, a weakened propeller, a position dropout, a heading bias; a "
         "failed BlueROV2 thruster"},
        internal::RunRemus100Faults},
+      {{"remus100-real-actuators",
+        "The seed-003, 004, 001 and 002 controllers on the REMUS 100 with Fossen's propeller and fins (PVS "
+        "remus100.py) against the same hull with a generalized force",
+        "issue 11: the papers' trajectories (seeds 003, 004 scaled to REMUS speed) and REMUS scenarios, and a "
+        "lawnmower survey, on remus100, remus100_full and remus100_fins: tracking, allocation residual, saturation"},
+       internal::RunRemus100RealActuators},
   };
   return entries;
 }
