@@ -270,7 +270,7 @@ TEST(Faults, BadFaultDefinitionsAreRefusedWithFileLineKeyAndWhatToChange) {
   EXPECT_NE(names.find("has: propeller, rudder, stern_plane"), std::string::npos) << names;
 }
 
-TEST(Faults, TheSimulatorRefusesAScheduleThatDoesNotFitItsActuation) {
+TEST(Faults, TheScheduleRefusesAnActuatorItsActuationDoesNotHave) {
   const scenario::RunSetup r = scenario::Scenario::FromText(kGf, "test.yaml", ".", {}).Build(0);
   sim::SimulationConfig cfg = r.simulator->config();
   sim::FaultSpec f;
