@@ -433,5 +433,33 @@ TEST(FinsPropellerScenario, TorpedoAutopilotFollowsTheHelixWithFins) {
   EXPECT_LT(std::abs(Last(run.log, "act.rudder.angle_deg")), 15.0 + 1e-9);
 }
 
+TEST(FinsPropellerScenario, TorpedoAutopilotFollowsTheHelixWithTheXLayoutAlsoWithAFinLost) {
+  // The X layout (its geometry is assumed, vehicles/actuation/remus100_fins_x.yaml) in closed
+  // loop, healthy and with one of its four fins failed at 20 s (docs/faults.md): the other three
+  // still make pitch and yaw moments, the allocation is not told.
+  for (const bool fault : {false, true}) {
+    SCOPED_TRACE(fault ? "fin_upper_port failed" : "healthy");
+    std::vector<std::string> sets = {"actuation_file=remus100_fins_x", "simulation.duration=60", "metrics.t_from=10"};
+    if (fault) sets.push_back("faults=[{type: failed, actuator: fin_upper_port, at: 20}]");
+    scenario::Scenario s = scenario::Scenario::Load(
+        std::filesystem::path(UVTRACK_SOURCE_DIR) / "scenarios" / "remus100_helix_autopilot.yaml", sets);
+    const scenario::RunSetup r = s.Build(0);
+    const sim::RunResult run = r.simulator->Run(r.initial_state, r.seed);
+    ASSERT_EQ(run.status, sim::RunStatus::kReachedEnd) << run.reason;
+    EXPECT_NEAR(Last(run.log, "u"), 1.5, 0.3);
+    for (const char* f : {"fin_lower_stbd", "fin_lower_port", "fin_upper_port", "fin_upper_stbd"}) {
+      EXPECT_LT(std::abs(Last(run.log, "act." + std::string(f) + ".angle_deg")), 15.0 + 1e-9) << f;
+    }
+    const double lost_lift = Last(run.log, "act.fin_upper_port.lift");
+    if (fault) {
+      EXPECT_EQ(lost_lift, 0.0);
+      EXPECT_NE(Last(run.log, "act.fin_lower_stbd.lift"), 0.0);
+    } else {
+      EXPECT_NE(lost_lift, 0.0);
+    }
+    EXPECT_LT(Last(run.log, "err.pos"), 8.0);  // measured 4.7 m healthy, 5.2 m without the fin
+  }
+}
+
 }  // namespace
 }  // namespace uvtrack::actuation
