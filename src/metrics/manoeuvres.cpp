@@ -119,4 +119,52 @@ ZigZag MeasureZigZag(const std::vector<double>& t, const std::vector<double>& de
   return z;
 }
 
+StepResponse MeasureStepResponse(const std::vector<double>& t, const std::vector<double>& y, double t_step, double y0,
+                                 double y1, double band) {
+  if (t.size() != y.size() || t.size() < 2) throw Error("MeasureStepResponse: t and y must have the same length (>= 2)");
+  if (!(t_step >= t.front() && t_step <= t.back())) throw Error("MeasureStepResponse: t_step is outside the series");
+  if (!(y1 != y0)) throw Error("MeasureStepResponse: the step must change the set point (y0 != y1)");
+  if (!(band > 0.0)) throw Error("MeasureStepResponse: band must be > 0");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double A = y1 - y0;
+  StepResponse r;
+  auto x = [&](std::size_t k) { return (y[k] - y0) / A; };
+  // First crossing of level `lv` after t_step, interpolated.
+  auto crossing = [&](double lv) {
+    for (std::size_t k = 1; k < t.size(); ++k) {
+      if (t[k] < t_step) continue;
+      if (x(k) >= lv) {
+        const double xa = x(k - 1), xb = x(k);
+        if (t[k - 1] < t_step || xa >= lv || xb == xa) return t[k];
+        return t[k - 1] + (lv - xa) / (xb - xa) * (t[k] - t[k - 1]);
+      }
+    }
+    return nan;
+  };
+  const double t10 = crossing(0.1), t90 = crossing(0.9);
+  r.rise_time = t90 - t10;  // NaN when either is missing
+  double peak = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= t_step) peak = std::max(peak, x(k));
+  }
+  r.overshoot = std::max(0.0, peak - 1.0) * std::abs(A);
+  r.final_error = y1 - y.back();
+  if (std::abs(y.back() - y1) > band) {
+    r.settling_time = nan;
+  } else {
+    r.settling_time = 0.0;
+    for (std::size_t k = t.size() - 1; k > 0; --k) {
+      if (t[k - 1] < t_step) break;
+      if (std::abs(y[k - 1] - y1) > band) {
+        // Interpolate where |y - y1| enters the band between samples k-1 (outside) and k (inside).
+        const double ea = std::abs(y[k - 1] - y1), eb = std::abs(y[k] - y1);
+        const double f = ea == eb ? 1.0 : (ea - band) / (ea - eb);
+        r.settling_time = t[k - 1] + f * (t[k] - t[k - 1]) - t_step;
+        break;
+      }
+    }
+  }
+  return r;
+}
+
 }  // namespace uvtrack::metrics

@@ -2,8 +2,10 @@
 // zig-zag tests on three models of one vehicle — `remus100` (constant-coefficient hull,
 // generalized force), `remus100_full` (Fossen's full hull terms, generalized force) and
 // `remus100_fins` (full hull with the propeller and fins, Fossen's reference model) — and the
-// published steady speed. Criteria fixed before the first evaluation (section 3 of the page).
+// published steady speed; depth and heading steps with the torpedo autopilot through the reference
+// model and unfiltered. Criteria fixed before the first evaluation (section 3 of the page).
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "study/study_internal.hpp"
@@ -26,6 +28,12 @@ constexpr double kMomentTolerance = 1.0;      // %: fin yaw moment vs 1/2 rho U_
 constexpr double kSteadyWindow = 20.0;        // s: steady values are means over the last 20 s
 constexpr double kTurnExecute = 40.0;         // s (turning.yaml)
 constexpr double kTurnSteady = 40.0;          // s: steady-turn window of the turning circle
+// Depth and heading steps with the torpedo autopilot (depth_step.yaml, heading_step.yaml; section 3):
+constexpr double kStepAt = 20.0;              // s: the set point changes
+constexpr double kDepth0 = 10.0, kDepth1 = 20.0, kDepthBand = 0.2;   // m
+constexpr double kHeading1 = kPi / 2.0;                               // rad (from 0)
+constexpr double kHeadingBand = 2.0 * kPi / 180.0;                    // rad
+constexpr double kUnfilteredOmega = 20.0;     // rad/s: the "unfiltered" variant of the reference model
 
 // ---- Published model numbers (PVS remus100.py, commit c717e073d7a8; docs/vehicles/remus100.md §2) ----
 constexpr double kRho = 1026.0;
@@ -83,7 +91,34 @@ struct VehicleResults {
   metrics::TurningCircle turn;
   double fin_moment_ratio = std::nan("");  ///< fins only: mean |N| / formula over the steady turn
   metrics::ZigZag zz20, zz10, vzz;
+  /// Depth and heading steps with the torpedo autopilot: through the reference model and unfiltered.
+  metrics::StepResponse depth_filtered, depth_raw, heading_filtered, heading_raw;
+  double depth_follow = 0.0;    ///< filtered depth step: max |z - z_d| after the step, m
+  double heading_follow = 0.0;  ///< filtered heading step: max |psi - psi_d| after the step, rad
 };
+
+/// Unwrapped copy of an angle series.
+std::vector<double> Unwrap(const std::vector<double>& a) {
+  std::vector<double> u(a);
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    double d = a[k] - a[k - 1];
+    while (d > kPi) d -= 2.0 * kPi;
+    while (d < -kPi) d += 2.0 * kPi;
+    u[k] = u[k - 1] + d;
+  }
+  return u;
+}
+
+/// max |err.<col>| for t >= from.
+double MaxAbsAfter(const sim::Log& log, const std::string& col, double from) {
+  const auto& t = log.column("t");
+  const auto& e = log.column(col);
+  double m = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= from) m = std::max(m, std::abs(e[k]));
+  }
+  return m;
+}
 
 const sim::RunResult& Only(const CaseRuns& c) { return c.results.front(); }
 
@@ -169,6 +204,24 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     r.zz20 = zigzag("zigzag.yaml", "zigzag20", {}, sw20);
     r.zz10 = zigzag("zigzag.yaml", "zigzag10", {"controllers[0].switch_angle=" + FormatNumber(sw10, 17)}, sw10);
     r.vzz = zigzag("vertical_zigzag.yaml", "vertical_zigzag", {}, sw10);
+    auto step = [&](const std::string& kind, bool filtered, double* follow) {
+      std::vector<std::string> sets = {"vehicle=" + v.name};
+      if (!filtered) sets.push_back("reference.trajectory." + kind + ".omega=" + FormatNumber(kUnfilteredOmega, 17));
+      const std::string name = v.name + "_" + kind + "_step" + (filtered ? "" : "_unfiltered");
+      const CaseRuns c = RunCase(ctx, name, LoadStudyScenario(kStudy, kind + "_step.yaml", sets));
+      CountRuns(c, &out);
+      const sim::Log& log = Only(c).log;
+      if (follow) *follow = MaxAbsAfter(log, kind == "depth" ? "err.z" : "err.psi", kStepAt);
+      if (kind == "depth") {
+        return metrics::MeasureStepResponse(log.column("t"), log.column("z"), kStepAt, kDepth0, kDepth1, kDepthBand);
+      }
+      return metrics::MeasureStepResponse(log.column("t"), Unwrap(log.column("psi")), kStepAt, 0.0, kHeading1,
+                                          kHeadingBand);
+    };
+    r.depth_filtered = step("depth", true, &r.depth_follow);
+    r.depth_raw = step("depth", false, nullptr);
+    r.heading_filtered = step("heading", true, &r.heading_follow);
+    r.heading_raw = step("heading", false, nullptr);
     res.push_back(r);
   }
 
@@ -224,6 +277,51 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     out.checks.push_back(c);
   }
 
+  {
+    // The reference model should not make the autopilot overshoot more than the bare step.
+    auto filter_check = [&](const std::string& kind, double scale, const char* unit) {
+      double worst = -std::numeric_limits<double>::infinity();
+      std::ostringstream note;
+      for (std::size_t i = 0; i < res.size(); ++i) {
+        const auto& f = kind == "depth" ? res[i].depth_filtered : res[i].heading_filtered;
+        const auto& u = kind == "depth" ? res[i].depth_raw : res[i].heading_raw;
+        worst = std::max(worst, (f.overshoot - u.overshoot) * scale);
+        note << Vehicles()[i].name << ": " << Num(f.overshoot * scale, 3) << " filtered, " << Num(u.overshoot * scale, 3)
+             << " unfiltered; ";
+      }
+      Check c;
+      c.name = kind + "_step_filter_reduces_overshoot";
+      c.description = "torpedo autopilot, " + std::string(kind == "depth" ? "depth step 10 -> 20 m" : "heading step 0 -> 90 deg") +
+                      " at 1.5 m/s: largest, over the three models, of (overshoot through the reference model - overshoot "
+                      "of the unfiltered step)";
+      c.paper_text = "expectation (issue 11): the third-order reference model (Fossen 2021, section 12.1.1) smooths the "
+                     "set point so the autopilot overshoots less than when it steps straight in";
+      c.ours = worst;
+      c.unit = unit;
+      c.tolerance = "<= 0 (no model overshoots more with the filter)";
+      c.pass = worst <= 0.0;
+      c.note = note.str();
+      out.checks.push_back(c);
+    };
+    filter_check("depth", 1.0, "m");
+    filter_check("heading", 180.0 / kPi, "deg");
+    Check c;
+    c.name = "unfiltered_heading_step_slower_on_fins";
+    c.description =
+        "unfiltered heading step 0 -> 90 deg at 1.5 m/s: rise time (10 -> 90 %) of remus100_fins over that of "
+        "remus100_full (same hull, generalized force)";
+    c.paper_text =
+        "prediction: the rudder pair's largest yaw moment goes with U^2, (1.5/2.5)^2 4.466 = 1.61 N m at 1.5 m/s, "
+        "while the generalized force keeps its constant 4.466 N m limit; the autopilot asks kp_psi pi/2 = 7.5 N m";
+    c.ours = res[kFins].heading_raw.rise_time / res[1].heading_raw.rise_time;
+    c.unit = "ratio";
+    c.tolerance = "> 1 (the fins turn onto the new heading more slowly)";
+    c.pass = c.ours > 1.0;
+    c.note = "rise times " + Num(res[kFins].heading_raw.rise_time, 4) + " s (fins), " + Num(res[1].heading_raw.rise_time, 4) +
+             " s (remus100_full)";
+    out.checks.push_back(c);
+  }
+
   // ---- tables ----
   std::ostringstream body;
   body << "## Results\n\n";
@@ -253,6 +351,21 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
   row("vertical zig-zag full/10: 1st overshoot, deg", [](const VehicleResults& r) { return r.vzz.first_overshoot * 180.0 / kPi; });
   row("vertical zig-zag full/10: 2nd overshoot, deg", [](const VehicleResults& r) { return r.vzz.second_overshoot * 180.0 / kPi; });
   row("vertical zig-zag full/10: period, s", [](const VehicleResults& r) { return r.vzz.period; });
+  const double rad2deg = 180.0 / kPi;
+  row("depth step 10->20 m, filtered: rise time, s", [](const VehicleResults& r) { return r.depth_filtered.rise_time; });
+  row("depth step, filtered: overshoot, m", [](const VehicleResults& r) { return r.depth_filtered.overshoot; });
+  row("depth step, filtered: settling (0.2 m), s", [](const VehicleResults& r) { return r.depth_filtered.settling_time; });
+  row("depth step, filtered: max |z - z_d|, m", [](const VehicleResults& r) { return r.depth_follow; });
+  row("depth step unfiltered: rise time, s", [](const VehicleResults& r) { return r.depth_raw.rise_time; });
+  row("depth step unfiltered: overshoot, m", [](const VehicleResults& r) { return r.depth_raw.overshoot; });
+  row("depth step unfiltered: settling (0.2 m), s", [](const VehicleResults& r) { return r.depth_raw.settling_time; });
+  row("heading step 0->90 deg, filtered: rise time, s", [](const VehicleResults& r) { return r.heading_filtered.rise_time; });
+  row("heading step, filtered: overshoot, deg", [&](const VehicleResults& r) { return r.heading_filtered.overshoot * rad2deg; });
+  row("heading step, filtered: settling (2 deg), s", [](const VehicleResults& r) { return r.heading_filtered.settling_time; });
+  row("heading step, filtered: max |psi - psi_d|, deg", [&](const VehicleResults& r) { return r.heading_follow * rad2deg; });
+  row("heading step unfiltered: rise time, s", [](const VehicleResults& r) { return r.heading_raw.rise_time; });
+  row("heading step unfiltered: overshoot, deg", [&](const VehicleResults& r) { return r.heading_raw.overshoot * rad2deg; });
+  row("heading step unfiltered: settling (2 deg), s", [](const VehicleResults& r) { return r.heading_raw.settling_time; });
   body << t.Markdown() << "\n";
   body << "Definitions: docs/metrics.md, \"Manoeuvring tests\". Full rudder is 15 deg on remus100_fins and the "
           "constant 4.466 N m yaw moment (the 15 deg moment at 2.5 m/s) on the generalized-force models; full stern "
@@ -276,6 +389,18 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     j.Set("zigzag10_overshoots_deg", output::Json::Array(std::vector<double>{r.zz10.first_overshoot * deg, r.zz10.second_overshoot * deg}));
     j.Set("vertical_zigzag_overshoots_deg", output::Json::Array(std::vector<double>{r.vzz.first_overshoot * deg, r.vzz.second_overshoot * deg}));
     if (std::isfinite(r.fin_moment_ratio)) j.Set("fin_moment_ratio", r.fin_moment_ratio);
+    auto step_json = [&](const metrics::StepResponse& s, double scale) {
+      output::Json x = output::Json::Object();
+      x.Set("rise_time", s.rise_time);
+      x.Set("overshoot", s.overshoot * scale);
+      x.Set("settling_time", s.settling_time);
+      x.Set("final_error", s.final_error * scale);
+      return x;
+    };
+    j.Set("depth_step_filtered", step_json(r.depth_filtered, 1.0));
+    j.Set("depth_step_unfiltered", step_json(r.depth_raw, 1.0));
+    j.Set("heading_step_filtered_deg", step_json(r.heading_filtered, deg));
+    j.Set("heading_step_unfiltered_deg", step_json(r.heading_raw, deg));
     d.Set(Vehicles()[i].name, j);
   }
   out.details = d;

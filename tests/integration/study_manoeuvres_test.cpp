@@ -24,7 +24,9 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   const study::StudyOutcome o = study::Reproduce("remus100-manoeuvres", out, opt);
   EXPECT_EQ(o.diverged_runs, 0u);
   for (const char* name :
-       {"steady_speed_at_1525_rpm", "steady_speed_matches_force_balance", "fin_moment_follows_speed_squared"}) {
+       {"steady_speed_at_1525_rpm", "steady_speed_matches_force_balance", "fin_moment_follows_speed_squared",
+        "depth_step_filter_reduces_overshoot", "heading_step_filter_reduces_overshoot",
+        "unfiltered_heading_step_slower_on_fins"}) {
     ASSERT_NE(o.Find(name), nullptr) << name;
     EXPECT_TRUE(std::isfinite(o.Find(name)->ours)) << name;
     EXPECT_FALSE(o.Find(name)->tolerance.empty()) << name;
@@ -37,7 +39,8 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   EXPECT_EQ(json.find("\"tactical_diameter\": null"), std::string::npos) << "a turn did not reach 180 deg";
   EXPECT_EQ(json.find("null"), std::string::npos) << "a zig-zag or turn measure is undefined";
   for (const char* f : {"report.md", "runs/remus100_fins_turning/open_loop/log.csv",
-                        "runs/remus100_zigzag10/resolved_scenario.yaml"}) {
+                        "runs/remus100_zigzag10/resolved_scenario.yaml",
+                        "runs/remus100_fins_depth_step_unfiltered/autopilot/log.csv"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
 }

@@ -89,6 +89,37 @@ TEST(ManoeuvreMeasures, ZigZagOvershootsAndPeriod) {
   EXPECT_TRUE(std::isnan(few.period));
 }
 
+TEST(ManoeuvreMeasures, StepResponseOfAFirstOrderLagAndAnOvershoot) {
+  // y = y0 + A (1 - exp(-(t - ts)/tau)) after ts: rise time tau ln 9, no overshoot, settling into
+  // band b at tau ln(|A| / b); a step down (A < 0) gives the same times.
+  const double tau = 4.0, ts = 10.0, b = 0.2;
+  for (const double A : {10.0, -10.0}) {
+    std::vector<double> t, y;
+    for (int k = 0; k <= 200000; ++k) {
+      const double tk = 0.001 * k;
+      t.push_back(tk);
+      y.push_back(5.0 + (tk < ts ? 0.0 : A * (1.0 - std::exp(-(tk - ts) / tau))));
+    }
+    const metrics::StepResponse r = metrics::MeasureStepResponse(t, y, ts, 5.0, 5.0 + A, b);
+    EXPECT_NEAR(r.rise_time, tau * std::log(9.0), 1e-5);
+    EXPECT_EQ(r.overshoot, 0.0);
+    EXPECT_NEAR(r.settling_time, tau * std::log(std::abs(A) / b), 1e-5);
+    EXPECT_NEAR(r.final_error, A * std::exp(-(200.0 - ts) / tau), 1e-12);
+  }
+  // A peak 1.25 times the step, then settled: overshoot 0.25 |A|.
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5}, y = {0, 0, 6, 10, 8, 8};
+  const metrics::StepResponse o = metrics::MeasureStepResponse(t, y, 1.0, 0.0, 8.0, 0.5);
+  EXPECT_DOUBLE_EQ(o.overshoot, 2.0);
+  EXPECT_NEAR(o.settling_time, 3.0 + 1.5 / 2.0 - 1.0, 1e-12);  // |y - 8| falls from 2 to 0 between 3 and 4 s
+  // Never reaching 90 %: rise time NaN; outside the band at the end: settling NaN.
+  const metrics::StepResponse n = metrics::MeasureStepResponse(t, {0, 0, 2, 3, 4, 5}, 1.0, 0.0, 8.0, 0.5);
+  EXPECT_TRUE(std::isnan(n.rise_time));
+  EXPECT_TRUE(std::isnan(n.settling_time));
+  EXPECT_THROW(metrics::MeasureStepResponse(t, y, 1.0, 8.0, 8.0, 0.5), Error);
+  EXPECT_THROW(metrics::MeasureStepResponse(t, y, 9.0, 0.0, 8.0, 0.5), Error);
+  EXPECT_THROW(metrics::MeasureStepResponse(t, y, 1.0, 0.0, 8.0, 0.0), Error);
+}
+
 TEST(ZigZagController, SwitchesAtTheAngleAndHoldsTheSurgeForce) {
   control::ZigZagParams p;
   p.command = 3.0;

@@ -46,4 +46,17 @@ struct ZigZag {
 ZigZag MeasureZigZag(const std::vector<double>& t, const std::vector<double>& deviation,
                      const std::vector<double>& sign, double switch_angle);
 
+/// Response of a signal y to a set-point step from y0 to y1 at t_step (a depth or heading step;
+/// for a heading give it unwrapped). With A = y1 - y0 and the normalized response
+/// x(t) = (y(t) - y0) / A (so a step down is handled like a step up):
+struct StepResponse {
+  double rise_time = 0.0;      ///< from the first x >= 0.1 to the first x >= 0.9 (linear interpolation), s; NaN if never
+  double overshoot = 0.0;      ///< max(0, max over t >= t_step of (x - 1)) |A|, in y's unit
+  double settling_time = 0.0;  ///< from t_step to the last time |y - y1| > band (interpolated), s; NaN if outside at the end
+  double final_error = 0.0;    ///< y1 - y at the last sample
+};
+/// Throws uvtrack::Error when the lengths differ, t_step is outside the series, y0 == y1 or band <= 0.
+StepResponse MeasureStepResponse(const std::vector<double>& t, const std::vector<double>& y, double t_step, double y0,
+                                 double y1, double band);
+
 }  // namespace uvtrack::metrics
