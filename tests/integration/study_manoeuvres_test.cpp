@@ -37,7 +37,15 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
     EXPECT_NE(json.find(v), std::string::npos) << v;
   }
   EXPECT_EQ(json.find("\"tactical_diameter\": null"), std::string::npos) << "a turn did not reach 180 deg";
-  EXPECT_EQ(json.find("null"), std::string::npos) << "a zig-zag or turn measure is undefined";
+  // Every measure is defined except a step's settling time, which is null when the response is
+  // still outside its band at the end (the depth steps: docs/studies/remus100-manoeuvres.md §4).
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = json.find(what); p != std::string::npos; p = json.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("null"), count("\"settling_time\": null")) << "a zig-zag, turn or step measure is undefined";
+  EXPECT_EQ(count("\"rise_time\": null"), 0u) << "a step never reached 90 %";
   for (const char* f : {"report.md", "runs/remus100_fins_turning/open_loop/log.csv",
                         "runs/remus100_zigzag10/resolved_scenario.yaml",
                         "runs/remus100_fins_depth_step_unfiltered/autopilot/log.csv"}) {
