@@ -219,6 +219,16 @@ TEST_F(CliTest, UnknownTopLevelKey) {
                            {"unknown key 'colour'", "allowed here", "simulation"}});
 }
 
+TEST_F(CliTest, FaultOnAnUnknownActuatorOrOutsideTheRun) {
+  // docs/faults.md §1: exit 2 with the file, the fault's line and key, the actuators to choose from.
+  const std::string unknown = kBase + "faults:\n  - {type: failed, actuator: T9, at: 1.0}\n";
+  ExpectRunRejected(unknown, {"<scenario>", LineOf(unknown, "  - {type: failed, actuator: T9"), "faults[0].actuator",
+                              {"unknown actuator 'T9'", "T1", "T8"}});
+  const std::string late = kBase + "faults:\n  - {type: failed, actuator: T1, at: 1000.0}\n";
+  ExpectRunRejected(late, {"<scenario>", LineOf(late, "  - {type: failed, actuator: T1"), "faults[0].at",
+                           {"0 <= at < simulation.duration"}});
+}
+
 TEST_F(CliTest, UnknownNestedKey) {
   const std::string text = Edit(kBase, {{"  dt: 0.01\n", "  dtt: 0.01\n"}});
   ExpectRunRejected(text, {"<scenario>", LineOf(text, "  dtt:"), "simulation.dtt",
