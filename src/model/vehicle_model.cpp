@@ -172,6 +172,7 @@ VehicleModel::VehicleModel(VehicleParams params) : params_(std::move(params)) {
     throw Error(msg);
   }
   M_RB_ = RigidBodyMassMatrix(params_);
+  hull_ = HullConstants(params_.hull, params_.D_lin);
   M_ = M_RB_ + params_.M_A;
   M_reduced_inv_ = Reduced(M_, params_.locked).inverse();
   // Acceleration zeroes the locked entries of rhs and of nu_dot: tau -> nu_dot is M_reduced_inv_
@@ -185,7 +186,7 @@ VehicleModel::VehicleModel(VehicleParams params) : params_(std::move(params)) {
 }
 
 Vector6 VehicleModel::BiasForce(const Matrix3& R_NB, const Vector6& nu, const Vector6& nu_r) const {
-  return CoriolisForce(M_RB_, nu) + AddedMassCoriolisForce(params_, nu_r) + DampingForce(params_, nu_r) +
+  return CoriolisForce(M_RB_, nu) + AddedMassCoriolisForce(params_, nu_r) + DampingForce(params_, hull_, nu_r) +
          RestoringForce(params_, R_NB);
 }
 
@@ -198,7 +199,7 @@ Vector6 VehicleModel::Acceleration(const Matrix3& R_NB, const Vector6& nu, const
   // use for their nominal models, keeps the two terms). A vehicle whose papers print only total
   // inertias then simulates the same numbers whether its added mass is split out or not.
   const bool merged = params_.added_mass_coriolis == AddedMassCoriolis::kFull && nu_r == nu;
-  const Vector6 bias = merged ? Vector6(CoriolisForce(M_, nu) + DampingForce(params_, nu_r) + RestoringForce(params_, R_NB))
+  const Vector6 bias = merged ? Vector6(CoriolisForce(M_, nu) + DampingForce(params_, hull_, nu_r) + RestoringForce(params_, R_NB))
                               : BiasForce(R_NB, nu, nu_r);
   // M nu_r_dot = tau - M_RB nu_c_dot - bias   (nu_dot = nu_r_dot + nu_c_dot)
   Vector6 rhs = tau - bias;
@@ -222,7 +223,7 @@ void VehicleModel::AccelerationJacobians(const Matrix3& R_NB, const Vector6& nu,
     const Vector6 nu_r = nu - nu_c;
     Matrix6 dbias_dnu = CoriolisForceJacobian(M_RB_, nu);
     dbias_dnu += AddedMassCoriolisForceJacobian(params_, nu_r);
-    dbias_dnu += DampingForceJacobian(params_, nu_r);
+    dbias_dnu += DampingForceJacobian(params_, hull_, nu_r);
     J_nudot_nu->noalias() = -J_nudot_tau_ * dbias_dnu;
   }
   if (J_nudot_tau) *J_nudot_tau = J_nudot_tau_;

@@ -1,6 +1,8 @@
 // Physics helpers: free functions over VehicleParams (Fossen 2021 ch. 3-4, 6).
 #pragma once
 
+#include <cstdint>
+
 #include "uvtrack/model/vehicle_params.hpp"
 
 namespace uvtrack::model {
@@ -28,6 +30,43 @@ Vector6 DampingForce(const VehicleParams& p, const Vector6& nu_r);
 /// HullTerms), part of DampingForce. D_lin is the vehicle's undamped linear damping matrix.
 Vector6 HullForce(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r);
 
+/// The velocity-independent constants of a vehicle's hull terms (HullTerms with the diagonal of
+/// its D_lin), computed once: VehicleModel keeps them for its accelerations and Jacobians. The
+/// cross-flow strip sum is evaluated in closed form from the strip points' moments
+/// sum x_i^p dx, p = 0..3 (exact integer sums; src/model/dynamics.cpp), for 1..1000 intervals.
+struct HullConstants {
+  /// The strip counts whose closed form uses exact integer moments (CheckVehicleParams' range);
+  /// others are summed point by point.
+  static constexpr int kMaxClosedFormIntervals = 1000;
+
+  HullConstants() = default;
+  HullConstants(const HullTerms& h, const Matrix6& D_lin);
+  bool any() const { return fade || lift_drag || cross_flow; }
+
+  bool fade = false;
+  int faded[6] = {0, 0, 0, 0, 0, 0};  ///< the DOFs of HullTerms::fade_dofs, num_faded of them
+  int num_faded = 0;
+  double fade_rate = 0.0;
+  double fade_D[6] = {0, 0, 0, 0, 0, 0};  ///< D_lin(i, i)
+  bool lift_drag = false;
+  double cl_alpha = 0.0;    ///< pi AR / (1 + sqrt(1 + (AR/2)^2))
+  double cd_induced = 0.0;  ///< 1 / (pi e AR)
+  double ld_cd0 = 0.0;
+  double ld_qS = 0.0;       ///< 1/2 gain rho S (times U_r^2: the dynamic pressure force)
+  bool cross_flow = false;
+  bool cf_closed_form = false;
+  int cf_intervals = 0;
+  double cf_length = 0.0, cf_dx = 0.0;
+  double cf_c = 0.0;                           ///< 1/2 gain rho T Cd_2D
+  std::int64_t cf_total[4] = {0, 0, 0, 0};     ///< sum over all points of (2 i - n)^p
+  double cf_weight[4] = {0, 0, 0, 0};          ///< dx (dx/2)^p
+};
+
+/// HullForce from precomputed constants (the same force).
+Vector6 HullForce(const HullConstants& h, const Vector6& nu_r);
+/// DampingForce with the hull terms from precomputed constants of p.hull and p.D_lin.
+Vector6 DampingForce(const VehicleParams& p, const HullConstants& hull, const Vector6& nu_r);
+
 /// g(eta) from W, B, r_g, r_b for attitude R_NB (Fossen 2021 eq. 4.6).
 Vector6 RestoringForce(const VehicleParams& p, const Matrix3& R_NB);
 
@@ -49,10 +88,14 @@ Matrix6 AddedMassCoriolisForceJacobian(const VehicleParams& p, const Vector6& nu
 ///   D_lin + diag(2 D_quad_i |nu_i|) + sum_i (|nu_i| D_i + sign(nu_i) (D_i nu) e_i^T)
 ///   - sum_terms coeff * d(prod_k f_k)/d nu   (f_k = nu_j: 1; f_k = |nu_j|: sign(nu_j)).
 Matrix6 DampingForceJacobian(const VehicleParams& p, const Vector6& nu_r);
+/// DampingForceJacobian with the hull terms from precomputed constants of p.hull and p.D_lin.
+Matrix6 DampingForceJacobian(const VehicleParams& p, const HullConstants& hull, const Vector6& nu_r);
 
 /// d HullForce / d nu_r, exact (forward-mode dual numbers, docs/math_dual.md); where a term has
 /// no derivative (the speed U_r at rest, alpha at u_r = w_r = 0) it is held constant.
 Matrix6 HullForceJacobian(const HullTerms& h, const Matrix6& D_lin, const Vector6& nu_r);
+/// HullForceJacobian from precomputed constants.
+Matrix6 HullForceJacobian(const HullConstants& h, const Vector6& nu_r);
 
 /// d g / d delta for the body-frame rotation perturbation R_NB Exp(S(delta)), delta in B:
 ///   -[(W - B) S(R^T e3); S(W r_g - B r_b) S(R^T e3)]   (d(R^T e3) = S(R^T e3) delta).

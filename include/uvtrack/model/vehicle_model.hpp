@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "uvtrack/model/dynamics.hpp"
 #include "uvtrack/model/vehicle_params.hpp"
 
 namespace uvtrack::model {
@@ -91,6 +92,7 @@ class VehicleModel {
   Matrix6 M_;
   Matrix6 M_reduced_inv_;  ///< inverse of M with locked rows/cols replaced by identity
   Matrix6 J_nudot_tau_;    ///< M_reduced_inv_ with locked rows/cols zero
+  HullConstants hull_;     ///< the hull terms' velocity-independent constants (params_.hull)
 };
 
 }  // namespace uvtrack::model
