@@ -57,7 +57,26 @@ double Clamp(double v, double lim) { return std::clamp(v, -lim, lim); }
 
 }  // namespace
 
+// The flow at fin i for the velocity v at the fin (FinFlow). Called for every fin in every Force()
+// (each RK4 stage), hence inline; the local flow angle (an atan2) only with inflow local.
+inline FinsPropellerActuation::FinFlow FinsPropellerActuation::Flow(int i, const Vector3& v) const {
+  FinFlow f;
+  const Vector3& s = axis_[i];
+  const Vector3 vp = v - v.dot(s) * s;
+  const double u2 = vp.squaredNorm();
+  f.q = 0.5 * s_.density * u2;
+  f.e = (!body_dirs_ && u2 > 0.0) ? Vector3(vp / std::sqrt(u2)) : chord_[i];
+  if (local_ && u2 > 0.0) {
+    // Angle from the in-plane flow to the zero-deflection chord, about s (unnormalized operands:
+    // exactly zero for flow along the chord).
+    f.alpha0 = std::atan2(vp.cross(chord_[i]).dot(s), vp.dot(chord_[i]));
+  }
+  return f;
+}
+
 FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std::move(spec)) {
+  body_dirs_ = s_.force_directions == FinsPropellerSpec::ForceDirections::kBody;
+  local_ = s_.inflow == FinsPropellerSpec::Inflow::kLocal;
   // ---- validation: every key as a file spells it, relative to the actuation ----
   RequirePositive(s_.density, "density", "rho of the water, kg/m^3");
   PropellerSpec& p = s_.propeller;
@@ -139,6 +158,15 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
   }
   n_max_ = p.n_max_rpm / 60.0;
   n_rate_ = p.rate_limit_rpm_per_s ? *p.rate_limit_rpm_per_s / 60.0 : kInf;
+  // The propeller curve's constant factors (PropellerCurve, InvertCurve).
+  c4_ = s_.density * p.diameter * p.diameter * p.diameter * p.diameter;  // rho D^4
+  c5_ = c4_ * p.diameter;                                                // rho D^5
+  kt_slope_ = (p.K_Tmax - p.K_T0) / p.J_max;
+  kq_slope_ = (p.K_Qmax - p.K_Q0) / p.J_max;
+  vd_per_speed_ = (1.0 - p.wake_fraction) / p.diameter;  // V_a / D per m/s of U_r
+  inv_two_kt0_ = 1.0 / (2.0 * p.K_T0);
+  four_kt0_per_c4_ = 4.0 * p.K_T0 / c4_;
+  inv_one_minus_t_ = 1.0 / (1.0 - p.thrust_deduction);
   roll_input_ = p.roll_torque_factor != 0.0;
   prop_col_.head<3>() = Vector3::UnitX();
   prop_col_.tail<3>() = p.position.cross(Vector3::UnitX());
@@ -170,6 +198,47 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
                                       std::to_string(rank) + " < " + std::to_string(num_moment_rows_) + ") for layout " +
                                       std::string(EnumName(s_.layout)) +
                                       "; add or move fins (layout x needs at least three fins off the x axis)");
+    }
+  }
+
+  // ---- velocity-independent constants of Force() and Allocate() ----
+  for (int i = 0; i < k; ++i) {
+    const FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
+    FinColumns(i, chord_[i], &cl_chord_[i], &cd_chord_[i]);
+    lim_lift_[i] = std::min(lim_[i], stall_[i]);
+    // Straight-ahead flow (u, 0, 0): v_p = u (x - (x . s) s), q = 1/2 rho u^2 c with
+    // c = |x - (x . s) s|^2; lift per rad and drag per rad^2 per unit 1/2 rho u^2:
+    const double c = (Vector3::UnitX() - axis_[i].x() * axis_[i]).squaredNorm();
+    lift_unit_[i] = c * f.area * f.lift_slope;
+    drag_unit_[i] = c * f.area * kd_[i];
+    lift_per_q_[i] = f.area * f.lift_slope;
+    drag_per_q_[i] = f.area * kd_[i];
+  }
+  {
+    // Allocate() finds the fin angles for straight-ahead flow (u, 0, 0), u = max(u_sensed, floor)
+    // > 0. There v_p,i = u (x - (x . s_i) s_i), so q_i = q_u c_i with q_u = 1/2 rho u^2,
+    // c_i = |x - (x . s_i) s_i|^2, and the lift direction is the chord in either force_directions
+    // mode: the lift-moment map is G = q_u G_1, G_1(r, i) = c_i A_i CL_delta,i (lift column at the
+    // chord)[row r], and its least-norm inverse G^T (G G^T)^-1 = G_1^+ / q_u, G_1^+ = G_1^T (G_1 G_1^T)^-1
+    // (full row rank: checked above; rows beyond the layout's moment rows padded with the identity).
+    Eigen::Matrix<double, 3, kMaxFins> G1 = Eigen::Matrix<double, 3, kMaxFins>::Zero();
+    for (int i = 0; i < k; ++i) {
+      for (int r = 0; r < num_moment_rows_; ++r) G1(r, i) = lift_unit_[i] * cl_chord_[i][moment_rows_[r]];
+    }
+    Eigen::Matrix3d A = G1 * G1.transpose();
+    for (int r = num_moment_rows_; r < 3; ++r) A(r, r) = 1.0;
+    alloc_pinv_ = G1.transpose() * A.ldlt().solve(Eigen::Matrix3d::Identity());
+  }
+  // Allocate() predicts the fin drag along the chord columns (straight-ahead flow). When neither
+  // they nor the propeller (its thrust line and roll torque) act on the commanded moment DOFs, the
+  // fin angles depend neither on the propeller speed nor on their own drag, and the fixed point is
+  // reached in one pass (a second pass would repeat it exactly).
+  one_pass_ = true;
+  for (int r = 0; r < num_moment_rows_; ++r) {
+    const int row = moment_rows_[r];
+    if (prop_col_[row] != 0.0 || (row == 3 && roll_input_)) one_pass_ = false;
+    for (int i = 0; i < k; ++i) {
+      if (cd_chord_[i][row] != 0.0) one_pass_ = false;
     }
   }
 
@@ -246,6 +315,7 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
                                       " but no fin or the propeller acts on it at the design speed");
     }
   }
+  all_actuated_ = actuated_ == DofMask::All();
   first_rpm_channel_ = m;
   names_.push_back("propeller.rpm");
   for (int i = 0; i < k; ++i) names_.push_back(f_name(i) + ".angle_deg");
@@ -284,48 +354,34 @@ FinsPropellerActuation::FinsPropellerActuation(FinsPropellerSpec spec) : s_(std:
 std::string FinsPropellerActuation::f_name(int i) const { return s_.fins[static_cast<std::size_t>(i)].name; }
 
 void FinsPropellerActuation::PropellerForces(double n, double v_a, double* thrust, double* torque) const {
-  const PropellerSpec& p = s_.propeller;
-  const double d = p.diameter;
-  const double c4 = s_.density * d * d * d * d;
-  const double c5 = c4 * d;
-  const double an = std::abs(n);
-  if (n > 0.0) {
-    const double vd = v_a / d;
-    *thrust = c4 * (p.K_T0 * an * n + (p.K_Tmax - p.K_T0) / p.J_max * vd * an);
-    *torque = c5 * (p.K_Q0 * an * n + (p.K_Qmax - p.K_Q0) / p.J_max * vd * an);
-  } else {
-    *thrust = c4 * p.K_T0 * an * n;
-    *torque = c5 * p.K_Q0 * an * n;
-  }
+  PropellerCurve(n, v_a / s_.propeller.diameter, thrust, torque);
 }
 
 double FinsPropellerActuation::InvertThrust(double thrust, double v_a) const {
-  const PropellerSpec& p = s_.propeller;
-  const double d = p.diameter;
-  const double c4 = s_.density * d * d * d * d;
-  if (thrust > 0.0) {
-    // c4 (a n^2 + b n) = X, n > 0: the larger root (above the windmilling range when b < 0).
-    const double a = p.K_T0;
-    const double b = (p.K_Tmax - p.K_T0) / p.J_max * (v_a / d);
-    return (-b + std::sqrt(b * b + 4.0 * a * thrust / c4)) / (2.0 * a);
-  }
-  return -std::sqrt(-thrust / (c4 * p.K_T0));
+  return InvertCurve(thrust, v_a / s_.propeller.diameter);
 }
 
-FinsPropellerActuation::FinFlow FinsPropellerActuation::Flow(int i, const Vector3& v) const {
-  FinFlow f;
-  const Vector3& s = axis_[i];
-  const Vector3 vp = v - v.dot(s) * s;
-  const double u2 = vp.squaredNorm();
-  f.q = 0.5 * s_.density * u2;
-  const bool flow_dirs = s_.force_directions == FinsPropellerSpec::ForceDirections::kFlow;
-  f.e = (flow_dirs && u2 > 0.0) ? Vector3(vp / std::sqrt(u2)) : chord_[i];
-  if (s_.inflow == FinsPropellerSpec::Inflow::kLocal && u2 > 0.0) {
-    // Angle from the in-plane flow to the zero-deflection chord, about s (unnormalized operands:
-    // exactly zero for flow along the chord).
-    f.alpha0 = std::atan2(vp.cross(chord_[i]).dot(s), vp.dot(chord_[i]));
+// X_p and K_p at n (rev/s) for the advance ratio numerator vd = V_a / D (the header's curve).
+inline void FinsPropellerActuation::PropellerCurve(double n, double vd, double* thrust, double* torque) const {
+  const PropellerSpec& p = s_.propeller;
+  const double an = std::abs(n);
+  if (n > 0.0) {
+    *thrust = c4_ * (p.K_T0 * an * n + kt_slope_ * vd * an);
+    *torque = c5_ * (p.K_Q0 * an * n + kq_slope_ * vd * an);
+  } else {
+    *thrust = c4_ * p.K_T0 * an * n;
+    *torque = c5_ * p.K_Q0 * an * n;
   }
-  return f;
+}
+
+// The n whose X_p at vd = V_a / D is `thrust` (InvertThrust).
+inline double FinsPropellerActuation::InvertCurve(double thrust, double vd) const {
+  if (thrust > 0.0) {
+    // c4 (a n^2 + b n) = X, n > 0: the larger root (above the windmilling range when b < 0).
+    const double b = kt_slope_ * vd;  // a = K_T0
+    return (-b + std::sqrt(b * b + four_kt0_per_c4_ * thrust)) * inv_two_kt0_;
+  }
+  return -std::sqrt(-thrust / (c4_ * s_.propeller.K_T0));
 }
 
 void FinsPropellerActuation::FinColumns(int i, const Vector3& e, Column* lift, Column* drag) const {
@@ -341,42 +397,64 @@ Vector6 FinsPropellerActuation::Force(double n, const double* delta, const Vecto
   const PropellerSpec& p = s_.propeller;
   const Vector3 v = nu_r.head<3>();
   const Vector3 w = nu_r.tail<3>();
-  const double v_a = (1.0 - p.wake_fraction) * v.norm();
+  const int k = num_fins();
+  const int c = roll_input_ ? 2 : 1;  // the first fin input
+  // The fins first (they need not wait for the propeller's square root). tau is a local, not the
+  // returned object, so that the stores to `inputs` cannot alias it and it stays in registers.
+  Vector6 tau = Vector6::Zero();
+  if (body_dirs_ && !local_) {
+    // PVS's form (inflow none, force_directions body): every fin sees the CO's velocity and keeps
+    // its columns at the chord; only the dynamic pressure varies.
+    for (int i = 0; i < k; ++i) {
+      const FinFlow fl = Flow(i, v);
+      const double alpha = delta[i] + fl.alpha0;
+      const double lift = fl.q * lift_per_q_[i] * Clamp(alpha, stall_[i]);  // q A CL_delta sat(alpha)
+      const double drag = fl.q * drag_per_q_[i] * alpha * alpha;             // q A k_D alpha^2
+      tau += lift * cl_chord_[i];
+      tau += drag * cd_chord_[i];
+      if (inputs) {
+        inputs[c + i] = lift;
+        inputs[c + k + i] = drag;
+      }
+    }
+  } else {
+    for (int i = 0; i < k; ++i) {
+      const Vector3 vf = local_ ? Vector3(v + w.cross(s_.fins[static_cast<std::size_t>(i)].position)) : v;
+      const FinFlow fl = Flow(i, vf);
+      const double alpha = delta[i] + fl.alpha0;
+      const double lift = fl.q * lift_per_q_[i] * Clamp(alpha, stall_[i]);
+      const double drag = fl.q * drag_per_q_[i] * alpha * alpha;
+      Column cl, cd;
+      if (body_dirs_) {
+        cl = cl_chord_[i];
+        cd = cd_chord_[i];
+      } else {
+        FinColumns(i, fl.e, &cl, &cd);
+      }
+      tau += lift * cl;
+      tau += drag * cd;
+      if (inputs) {
+        inputs[c + i] = lift;
+        inputs[c + k + i] = drag;
+      }
+    }
+  }
   double x_p = 0.0, k_p = 0.0;
-  PropellerForces(n, v_a, &x_p, &k_p);
+  PropellerCurve(n, vd_per_speed_ * v.norm(), &x_p, &k_p);  // V_a / D = (1 - w) U_r / D
   const double thrust = (1.0 - p.thrust_deduction) * x_p;
-  Vector6 tau = thrust * prop_col_;
-  int c = 0;
-  if (inputs) inputs[c] = thrust;
-  ++c;
+  tau += thrust * prop_col_;
+  if (inputs) inputs[0] = thrust;
   if (roll_input_) {
     const double roll = p.roll_torque_factor * k_p;
     tau[3] += roll;
-    if (inputs) inputs[c] = roll;
-    ++c;
+    if (inputs) inputs[1] = roll;
   }
-  const int k = num_fins();
-  const bool local = s_.inflow == FinsPropellerSpec::Inflow::kLocal;
-  for (int i = 0; i < k; ++i) {
-    const FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
-    const Vector3 vf = local ? Vector3(v + w.cross(f.position)) : v;
-    const FinFlow fl = Flow(i, vf);
-    const double alpha = delta[i] + fl.alpha0;
-    const double lift = fl.q * f.area * f.lift_slope * Clamp(alpha, stall_[i]);
-    const double drag = fl.q * f.area * kd_[i] * alpha * alpha;
-    Column cl, cd;
-    FinColumns(i, fl.e, &cl, &cd);
-    tau += lift * cl;
-    tau += drag * cd;
-    if (inputs) {
-      inputs[c + i] = lift;
-      inputs[c + k + i] = drag;
+  if (!all_actuated_) {
+    for (int j = 0; j < 6; ++j) {
+      if (!actuated_.has(j)) tau[j] = 0.0;
     }
   }
-  for (int j = 0; j < 6; ++j) {
-    if (!actuated_.has(j)) tau[j] = 0.0;
-  }
-  return tau;
+  return Vector6(tau);
 }
 
 void FinsPropellerActuation::Allocate(const Vector6& tau_cmd, const Vector6& nu, Allocation* out) const {
@@ -397,68 +475,64 @@ void FinsPropellerActuation::Allocate(const Vector6& tau_cmd, const Vector6& nu,
   // The fins' angles are found for straight-ahead flow at max(u, floor) (the zero-speed rule);
   // their drag and surge force, which the propeller compensates, are predicted at straight-ahead
   // flow at the sensed u (the same flow at u >= floor); the propeller at the sensed speed.
-  const double v_a = (1.0 - p.wake_fraction) * nu.head<3>().norm();
-  Vector3 v_alloc = Vector3::Zero(), v_true = Vector3::Zero();
-  v_alloc[0] = std::max(nu[0], s_.allocation_floor_speed);
-  v_true[0] = nu[0];
+  const double vd = vd_per_speed_ * nu.head<3>().norm();  // V_a / D
+  const double u_alloc = std::max(nu[0], s_.allocation_floor_speed), u_true = nu[0];
 
-  // Per fin: lift per rad (inversion flow) in G; lift per rad g_i, drag per rad^2 h_i and their
-  // columns at the predicted flow.
-  std::array<Column, kMaxFins> cl{}, cd{};
-  std::array<double, kMaxFins> g{}, h{}, lim{};
-  Eigen::Matrix<double, 3, kMaxFins> G = Eigen::Matrix<double, 3, kMaxFins>::Zero();
+  // Per fin: lift per rad g_i and drag per rad^2 h_i at the predicted straight-ahead flow, along
+  // the columns at the chord (flow-aligned forces at u < 0 point the other way: the sign is folded
+  // into g_i and h_i). The angles for moments m are delta = G_1^+ m / q_u, the least-norm solution
+  // of G delta = m at the inversion flow (G = q_u G_1, q_u = 1/2 rho u_alloc^2; see the constructor).
+  const double inv_q_u = 1.0 / (0.5 * s_.density * u_alloc * u_alloc);
+  const double q_t = (!body_dirs_ && u_true < 0.0 ? -0.5 : 0.5) * s_.density * u_true * u_true;
+  const Column* cl = cl_chord_.data();
+  const Column* cd = cd_chord_.data();
+  std::array<double, kMaxFins> g, h;
   for (int i = 0; i < k; ++i) {
-    const FinSpec& f = s_.fins[static_cast<std::size_t>(i)];
-    const FinFlow fa = Flow(i, v_alloc);
-    Column cla, cda;
-    FinColumns(i, fa.e, &cla, &cda);
-    for (int r = 0; r < mr; ++r) G(r, i) = fa.q * f.area * f.lift_slope * cla[moment_rows_[r]];
-    const FinFlow ft = Flow(i, v_true);
-    FinColumns(i, ft.e, &cl[i], &cd[i]);
-    g[i] = ft.q * f.area * f.lift_slope;
-    h[i] = ft.q * f.area * kd_[i];
-    lim[i] = std::min(lim_[i], stall_[i]);
+    g[i] = q_t * lift_unit_[i];
+    h[i] = q_t * drag_unit_[i];
   }
-  // Least-norm solution delta = G^T (G G^T)^-1 m (rows beyond mr are padded with the identity).
-  Eigen::Matrix3d A = G * G.transpose();
-  for (int r = mr; r < 3; ++r) A(r, r) = 1.0;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
 
   double n = 0.0;
   std::array<double, kMaxFins> delta{};
   bool fin_clipped = false, n_clipped = false;
   for (int it = 0; it < kMaxIterations; ++it) {
+    // The moments the fins' lift must make: the command minus the propeller's and the fin drag's.
     double x_p = 0.0, k_p = 0.0;
-    PropellerForces(n, v_a, &x_p, &k_p);
-    Vector6 known = (1.0 - p.thrust_deduction) * x_p * prop_col_;  // propeller + fin drag
-    if (roll_input_) known[3] += p.roll_torque_factor * k_p;
-    for (int i = 0; i < k; ++i) known += h[i] * delta[i] * delta[i] * cd[i];
+    PropellerCurve(n, vd, &x_p, &k_p);
+    const double thrust = (1.0 - p.thrust_deduction) * x_p;
     Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    for (int r = 0; r < mr; ++r) m[r] = tau_cmd[moment_rows_[r]] - known[moment_rows_[r]];
-    const Eigen::Vector3d y = ldlt.solve(m);
+    for (int r = 0; r < mr; ++r) {
+      const int row = moment_rows_[r];
+      double known = 0.0;  // one_pass_: they make no moment there
+      if (!one_pass_) {
+        known = thrust * prop_col_[row];
+        if (row == 3 && roll_input_) known += p.roll_torque_factor * k_p;
+        for (int i = 0; i < k; ++i) known += h[i] * delta[i] * delta[i] * cd[i][row];
+      }
+      m[r] = tau_cmd[row] - known;
+    }
     std::array<double, kMaxFins> next{};
     double change = 0.0, size = 0.0;
     fin_clipped = false;
     for (int i = 0; i < k; ++i) {
-      double d = 0.0;
-      for (int r = 0; r < mr; ++r) d += G(r, i) * y[r];
-      if (std::abs(d) > lim[i]) fin_clipped = true;
-      next[i] = Clamp(d, lim[i]);
+      const double d = alloc_pinv_.row(i).dot(m) * inv_q_u;
+      if (std::abs(d) > lim_lift_[i]) fin_clipped = true;
+      next[i] = Clamp(d, lim_lift_[i]);
       change = std::max(change, std::abs(next[i] - delta[i]));
       size = std::max(size, std::abs(next[i]));
     }
     // Surge: the propeller makes the command minus the fins' surge force (their drag).
     double x_fins = 0.0;
     for (int i = 0; i < k; ++i) x_fins += g[i] * next[i] * cl[i][0] + h[i] * next[i] * next[i] * cd[i][0];
-    const double x_req = (tau_cmd[0] - x_fins) / (1.0 - p.thrust_deduction);
-    const double n_u = InvertThrust(x_req, v_a);
+    const double x_req = (tau_cmd[0] - x_fins) * inv_one_minus_t_;  // X_p = surge / (1 - t)
+    const double n_u = InvertCurve(x_req, vd);
     n_clipped = std::abs(n_u) > n_max_;
     const double n_next = Clamp(n_u, n_max_);
     change = std::max(change, std::abs(n_next - n) / std::max(1.0, n_max_));
     size = std::max(size, 1.0);
     n = n_next;
     delta = next;
-    if (change <= kIterationTolerance * size && it > 0) break;
+    if (one_pass_ || (change <= kIterationTolerance * size && it > 0)) break;
   }
   out->n = n;
   out->delta = delta;

@@ -240,6 +240,8 @@ class FinsPropellerActuation final : public Actuation {
   FinFlow Flow(int i, const Vector3& v) const;
   std::string f_name(int i) const;
   void FinColumns(int i, const Vector3& e, Column* lift, Column* drag) const;
+  void PropellerCurve(double n, double vd, double* thrust, double* torque) const;
+  double InvertCurve(double thrust, double vd) const;
 
   FinsPropellerSpec s_;
   std::vector<std::string> names_;
@@ -251,6 +253,22 @@ class FinsPropellerActuation final : public Actuation {
   std::array<double, kMaxFins> lim_{}, rate_{}, stall_{}, kd_{};
   std::array<Vector3, kMaxFins> axis_{}, chord_{};
   Column prop_col_ = Column::Zero();
+  // Velocity-independent constants (constructor), for Force() and Allocate():
+  bool body_dirs_ = false;                              // force_directions: body
+  bool local_ = false;                                  // inflow: local
+  std::array<double, kMaxFins> lift_unit_{}, drag_unit_{};  // per rad, rad^2 and 1/2 rho u^2, straight ahead
+  std::array<Column, kMaxFins> cl_chord_{}, cd_chord_{};  // FinColumns at the chord direction
+  std::array<double, kMaxFins> lim_lift_{};             // min(max_angle, stall_angle)
+  std::array<double, kMaxFins> lift_per_q_{}, drag_per_q_{};  // A CL_delta, A k_D
+  bool all_actuated_ = false;                           // actuated_ is all six DOFs
+  double c4_ = 0.0, c5_ = 0.0;                          // rho D^4, rho D^5
+  double kt_slope_ = 0.0, kq_slope_ = 0.0;              // (K_Tmax - K_T0) / J_max, (K_Qmax - K_Q0) / J_max
+  double vd_per_speed_ = 0.0;                           // (1 - w) / D
+  double inv_two_kt0_ = 0.0, four_kt0_per_c4_ = 0.0;    // 1 / (2 K_T0), 4 K_T0 / (rho D^4)
+  double inv_one_minus_t_ = 0.0;                        // 1 / (1 - t)
+  // G_1^+: fin angles per unit moment (pitch, yaw[, roll]) times 1/2 rho u^2 at straight-ahead flow.
+  Eigen::Matrix<double, kMaxFins, 3> alloc_pinv_ = Eigen::Matrix<double, kMaxFins, 3>::Zero();
+  bool one_pass_ = false;  // Allocate's fixed point in one pass (no drag or propeller moments)
   Vector6 tau_min_ = Vector6::Zero(), tau_max_ = Vector6::Zero();
   ActuationConstraints constraints_;
   int first_rpm_channel_ = 0;
