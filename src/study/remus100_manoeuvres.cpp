@@ -34,6 +34,11 @@ constexpr double kDepth0 = 10.0, kDepth1 = 20.0, kDepthBand = 0.2;   // m
 constexpr double kHeading1 = kPi / 2.0;                               // rad (from 0)
 constexpr double kHeadingBand = 2.0 * kPi / 180.0;                    // rad
 constexpr double kUnfilteredOmega = 20.0;     // rad/s: the "unfiltered" variant of the reference model
+// Steady speed against propeller rpm below n_max (remus100_fins; section 3): the open-loop surge
+// forces of the curve's points (the allocation sets the propeller speed; the rpm is measured).
+const std::vector<double> kCurveSurge = {8.0, 16.0, 24.0, 32.0};  // N
+constexpr double kRpmBalanceTolerance = 0.2;  // %: simulated steady speed vs the balance root at the measured rpm
+constexpr double kRpmBelowLimit = 1.0;        // rpm: a curve point must stay this far below n_max
 
 // ---- Published model numbers (PVS remus100.py, commit c717e073d7a8; docs/vehicles/remus100.md §2) ----
 constexpr double kRho = 1026.0;
@@ -76,6 +81,45 @@ double BalanceSpeed(const Vehicle& v) {
   }
   return 0.5 * (a + b);
 }
+
+/// Root of the remus100_fins surge balance at the propeller speed n (rev/s), fins at zero:
+/// (1 - t) rho D^4 (K_T0 n^2 + (K_Tmax - K_T0)/J_max (w U / D) n) = 1/2 rho S CD_0 U^2 + D11 exp(-3 U) U,
+/// by bisection on [0.01, 4] m/s from the published formulas (not from uvtrack's model code).
+double BalanceSpeedAtRpm(double n) {
+  const double slope = (kKTmax - kKT0) / kJmax;
+  auto excess = [&](double U) {
+    const double thrust = (1.0 - kTdeduct) * kRho * std::pow(kDp, 4) * (kKT0 * n * n + slope * (kWake * U / kDp) * n);
+    return thrust - (kSurgeDrag * U * U + kD11 * std::exp(-3.0 * U) * U);
+  };
+  double a = 0.01, b = 4.0;
+  for (int i = 0; i < 100; ++i) {
+    const double m = 0.5 * (a + b);
+    (excess(m) > 0.0 ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+/// Mean of a log column over the last `window` seconds.
+double MeanOfLast(const sim::Log& log, const std::vector<double>& x, double window) {
+  const auto& t = log.column("t");
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= t.back() - window) {
+      s += x[k];
+      ++n;
+    }
+  }
+  return s / n;
+}
+
+/// A point of the steady-speed-against-rpm curve (remus100_fins).
+struct CurvePoint {
+  double surge = 0.0;    ///< commanded surge force, N
+  double rpm = 0.0;      ///< measured steady propeller speed
+  double speed = 0.0;    ///< measured steady speed, m/s
+  double balance = 0.0;  ///< balance root at the measured rpm, m/s
+};
 
 std::vector<double> Speed(const sim::Log& log) {
   const auto& u = log.column("u");
@@ -142,6 +186,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
 
   const double sw20 = 20.0 * kPi / 180.0, sw10 = 10.0 * kPi / 180.0;
   std::vector<VehicleResults> res;
+  std::vector<CurvePoint> curve;
   for (const Vehicle& v : Vehicles()) {
     if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << v.name << "\n";
     const std::vector<std::string> set = {"vehicle=" + v.name};
@@ -152,15 +197,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
       const sim::Log& log = Only(c).log;
       const std::vector<double> U = Speed(log);
       const auto& t = log.column("t");
-      double s = 0.0;
-      int n = 0;
-      for (std::size_t k = 0; k < t.size(); ++k) {
-        if (t[k] >= t.back() - kSteadyWindow) {
-          s += U[k];
-          ++n;
-        }
-      }
-      r.steady_speed = s / n;
+      r.steady_speed = MeanOfLast(log, U, kSteadyWindow);
       r.balance_speed = BalanceSpeed(v);
       r.t95 = std::nan("");
       for (std::size_t k = 0; k < t.size(); ++k) {
@@ -168,6 +205,22 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
           r.t95 = t[k];
           break;
         }
+      }
+    }
+    if (v.fins) {
+      // The curve: the same straight run at smaller surge forces, each ending below n_max.
+      for (const double X : kCurveSurge) {
+        const std::vector<std::string> sets = {"vehicle=" + v.name, "controllers[0].terms[0].value=" + FormatNumber(X, 17)};
+        const CaseRuns c =
+            RunCase(ctx, v.name + "_straight_" + FormatNumber(X, 6) + "N", LoadStudyScenario(kStudy, "straight.yaml", sets));
+        CountRuns(c, &out);
+        const sim::Log& log = Only(c).log;
+        CurvePoint p;
+        p.surge = X;
+        p.rpm = MeanOfLast(log, log.column("act.propeller.rpm"), kSteadyWindow);
+        p.speed = MeanOfLast(log, Speed(log), kSteadyWindow);
+        p.balance = BalanceSpeedAtRpm(p.rpm / 60.0);
+        curve.push_back(p);
       }
     }
     {
@@ -260,6 +313,30 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     c.tolerance = "<= 0.2 %";
     c.pass = worst <= kBalanceTolerance;
     c.note = note.str();
+    out.checks.push_back(c);
+  }
+  {
+    double worst = 0.0;
+    bool below = true;
+    std::ostringstream note;
+    for (const CurvePoint& p : curve) {
+      worst = std::max(worst, 100.0 * std::abs(p.speed - p.balance) / p.balance);
+      below = below && p.rpm <= 60.0 * kNmax - kRpmBelowLimit;
+      note << Num(p.rpm, 5) << " rpm: " << Num(p.speed, 5) << " (balance " << Num(p.balance, 5) << ") m/s; ";
+    }
+    Check c;
+    c.name = "speed_against_rpm_matches_force_balance";
+    c.description =
+        "remus100_fins at surge commands of 8, 16, 24, 32 N (propeller below n_max), fins at zero: largest relative "
+        "difference between the simulated steady speed and the root of the surge balance at the measured steady rpm, "
+        "computed from the published formulas";
+    c.paper_text = "PVS remus100.py: thrust (1 - t) rho D^4 K_T(J) |n| n, K_T linear in J = (1 - w) U / (n D); hull "
+                   "drag 1/2 rho S CD_0 U^2 + D11 exp(-3 U) U";
+    c.ours = worst;
+    c.unit = "%";
+    c.tolerance = "<= 0.2 % at every point, every point at least 1 rpm below n_max = 1525 rpm";
+    c.pass = below && worst <= kRpmBalanceTolerance;
+    c.note = note.str() + (below ? "" : "a point reached n_max (the check needs the propeller below its limit)");
     out.checks.push_back(c);
   }
   {
@@ -367,6 +444,27 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
   row("heading step unfiltered: overshoot, deg", [&](const VehicleResults& r) { return r.heading_raw.overshoot * rad2deg; });
   row("heading step unfiltered: settling (2 deg), s", [](const VehicleResults& r) { return r.heading_raw.settling_time; });
   body << t.Markdown() << "\n";
+  {
+    // The full-propulsion point closes the curve at n_max.
+    output::TextTable ct({"surge command, N", "steady rpm", "steady speed, m/s", "balance root, m/s",
+                          "speed per 1000 rpm, m/s", "advance ratio J = w U / (n D)"});
+    std::vector<CurvePoint> all = curve;
+    CurvePoint full;
+    full.surge = std::nan("");
+    full.speed = res[kFins].steady_speed;
+    full.balance = res[kFins].balance_speed;
+    full.rpm = 60.0 * kNmax;
+    all.push_back(full);
+    for (const CurvePoint& p : all) {
+      const double n = p.rpm / 60.0;
+      ct.AddRow({std::isfinite(p.surge) ? Num(p.surge, 3) : "full (n_max)", Num(p.rpm, 5), Num(p.speed, 5),
+                 Num(p.balance, 5), Num(1000.0 * p.speed / p.rpm, 4), Num(kWake * p.speed / (n * kDp), 4)});
+    }
+    body << "### Steady speed against propeller rpm (remus100_fins)\n\n"
+         << "The open-loop surge force is allocated to the propeller speed; the rpm and the speed are the means over "
+            "the last 20 s of a 150 s run from rest (the last row is the full-propulsion run of the first table).\n\n"
+         << ct.Markdown() << "\n";
+  }
   body << "Definitions: docs/metrics.md, \"Manoeuvring tests\". Full rudder is 15 deg on remus100_fins and the "
           "constant 4.466 N m yaw moment (the 15 deg moment at 2.5 m/s) on the generalized-force models; full stern "
           "planes 15 deg and 6.252 N m.\n";
@@ -403,6 +501,16 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     j.Set("heading_step_unfiltered_deg", step_json(r.heading_raw, deg));
     d.Set(Vehicles()[i].name, j);
   }
+  output::Json cj = output::Json::Array();
+  for (const CurvePoint& p : curve) {
+    output::Json x = output::Json::Object();
+    x.Set("surge_command", p.surge);
+    x.Set("rpm", p.rpm);
+    x.Set("speed", p.speed);
+    x.Set("balance_speed", p.balance);
+    cj.Push(x);
+  }
+  d.Set("speed_against_rpm", cj);
   out.details = d;
   return out;
 }
