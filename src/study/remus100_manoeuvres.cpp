@@ -10,6 +10,7 @@
 
 #include "study/study_internal.hpp"
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/metrics/log_analysis.hpp"
 #include "uvtrack/metrics/manoeuvres.hpp"
 #include "uvtrack/output/table.hpp"
 
@@ -132,6 +133,7 @@ std::vector<double> Speed(const sim::Log& log) {
 
 struct VehicleResults {
   double steady_speed = 0.0, balance_speed = 0.0, t95 = 0.0;
+  double steady_rpm = std::nan("");  ///< fins only: the propeller speed over the same window
   metrics::TurningCircle turn;
   double fin_moment_ratio = std::nan("");  ///< fins only: mean |N| / formula over the steady turn
   metrics::ZigZag zz20, zz10, vzz;
@@ -151,17 +153,6 @@ std::vector<double> Unwrap(const std::vector<double>& a) {
     u[k] = u[k - 1] + d;
   }
   return u;
-}
-
-/// max |err.<col>| for t >= from.
-double MaxAbsAfter(const sim::Log& log, const std::string& col, double from) {
-  const auto& t = log.column("t");
-  const auto& e = log.column(col);
-  double m = 0.0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] >= from) m = std::max(m, std::abs(e[k]));
-  }
-  return m;
 }
 
 const sim::RunResult& Only(const CaseRuns& c) { return c.results.front(); }
@@ -198,6 +189,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
       const std::vector<double> U = Speed(log);
       const auto& t = log.column("t");
       r.steady_speed = MeanOfLast(log, U, kSteadyWindow);
+      if (v.fins) r.steady_rpm = MeanOfLast(log, log.column("act.propeller.rpm"), kSteadyWindow);
       r.balance_speed = BalanceSpeed(v);
       r.t95 = std::nan("");
       for (std::size_t k = 0; k < t.size(); ++k) {
@@ -264,7 +256,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
       const CaseRuns c = RunCase(ctx, name, LoadStudyScenario(kStudy, kind + "_step.yaml", sets));
       CountRuns(c, &out);
       const sim::Log& log = Only(c).log;
-      if (follow) *follow = MaxAbsAfter(log, kind == "depth" ? "err.z" : "err.psi", kStepAt);
+      if (follow) *follow = metrics::ColumnMaxAbs(log, kind == "depth" ? "err.z" : "err.psi", metrics::TimeWindow::After(kStepAt));
       if (kind == "depth") {
         return metrics::MeasureStepResponse(log.column("t"), log.column("z"), kStepAt, kDepth0, kDepth1, kDepthBand);
       }
@@ -453,11 +445,11 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     full.surge = std::nan("");
     full.speed = res[kFins].steady_speed;
     full.balance = res[kFins].balance_speed;
-    full.rpm = 60.0 * kNmax;
+    full.rpm = res[kFins].steady_rpm;
     all.push_back(full);
     for (const CurvePoint& p : all) {
       const double n = p.rpm / 60.0;
-      ct.AddRow({std::isfinite(p.surge) ? Num(p.surge, 3) : "full (n_max)", Num(p.rpm, 5), Num(p.speed, 5),
+      ct.AddRow({std::isfinite(p.surge) ? Num(p.surge, 3) : "full propulsion", Num(p.rpm, 5), Num(p.speed, 5),
                  Num(p.balance, 5), Num(1000.0 * p.speed / p.rpm, 4), Num(kWake * p.speed / (n * kDp), 4)});
     }
     body << "### Steady speed against propeller rpm (remus100_fins)\n\n"

@@ -24,7 +24,8 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   const study::StudyOutcome o = study::Reproduce("remus100-manoeuvres", out, opt);
   EXPECT_EQ(o.diverged_runs, 0u);
   for (const char* name :
-       {"steady_speed_at_1525_rpm", "steady_speed_matches_force_balance", "fin_moment_follows_speed_squared",
+       {"steady_speed_at_1525_rpm", "steady_speed_matches_force_balance", "speed_against_rpm_matches_force_balance",
+        "fin_moment_follows_speed_squared",
         "depth_step_filter_reduces_overshoot", "heading_step_filter_reduces_overshoot",
         "unfiltered_heading_step_slower_on_fins"}) {
     ASSERT_NE(o.Find(name), nullptr) << name;
@@ -33,7 +34,7 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   }
   const std::string json = testing::ReadFile(out / "report.json");
   for (const char* v : {"\"remus100\"", "\"remus100_full\"", "\"remus100_fins\"", "\"tactical_diameter\"",
-                        "\"zigzag20_overshoots_deg\"", "\"fin_moment_ratio\""}) {
+                        "\"zigzag20_overshoots_deg\"", "\"fin_moment_ratio\"", "\"speed_against_rpm\""}) {
     EXPECT_NE(json.find(v), std::string::npos) << v;
   }
   EXPECT_EQ(json.find("\"tactical_diameter\": null"), std::string::npos) << "a turn did not reach 180 deg";
