@@ -8,20 +8,13 @@
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/common/types.hpp"
+#include "uvtrack/metrics/log_analysis.hpp"
 
 namespace uvtrack::metrics {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-const std::vector<double>& Column(const sim::Log& log, std::string_view name, std::string_view purpose) {
-  const int i = log.index(name);
-  if (i < 0) {
-    throw Error("metrics: log has no column '" + std::string(name) + "' (needed for " + std::string(purpose) + ")");
-  }
-  return log.column(i);
-}
 
 void CheckDof(int dof) {
   if (dof < 0 || dof > 5) throw Error("metrics: DOF index " + std::to_string(dof) + " is outside 0..5");
@@ -62,15 +55,15 @@ std::string ResidualColumn(int dof) {
 }
 
 double ColumnRms(const sim::Log& log, std::string_view column, const TimeWindow& window) {
-  const std::vector<double>& x = Column(log, column, "a column RMS");
+  const std::vector<double>& x = RequireColumn(log, column, "a column RMS");
   const SampleRange r = SelectWindow(log, window);
   return TrapezoidRms(log.column("t"), r, [&](std::size_t k) { return x[k]; });
 }
 
 double CommandShortfallRms(const sim::Log& log, int dof, const TimeWindow& window) {
   CheckDof(dof);
-  const std::vector<double>& c = Column(log, TauColumn(TauSignal::kCommanded, dof), "the command shortfall");
-  const std::vector<double>& a = Column(log, TauColumn(TauSignal::kApplied, dof), "the command shortfall");
+  const std::vector<double>& c = RequireColumn(log, TauColumn(TauSignal::kCommanded, dof), "the command shortfall");
+  const std::vector<double>& a = RequireColumn(log, TauColumn(TauSignal::kApplied, dof), "the command shortfall");
   const SampleRange r = SelectWindow(log, window);
   return TrapezoidRms(log.column("t"), r, [&](std::size_t k) { return c[k] - a[k]; });
 }
@@ -84,7 +77,7 @@ double FractionAtLimit(const sim::Log& log, std::string_view column, double limi
   if (!(band >= 0.0 && band < 1.0)) {
     throw Error("metrics: the band of " + std::string(column) + " must be in [0, 1), got " + FormatNumber(band, 9));
   }
-  const std::vector<double>& x = Column(log, column, "the fraction of time at a limit");
+  const std::vector<double>& x = RequireColumn(log, column, "the fraction of time at a limit");
   const SampleRange r = SelectWindow(log, window);
   const std::vector<double>& t = log.column("t");
   const double T = Duration(t, r, "the fraction of time at a limit");
@@ -100,9 +93,9 @@ UnsaturatedResidual UnsaturatedResidualRatio(const sim::Log& log, int dof, const
                                              std::string_view residual_column) {
   CheckDof(dof);
   const std::string rc = residual_column.empty() ? ResidualColumn(dof) : std::string(residual_column);
-  const std::vector<double>& c = Column(log, TauColumn(TauSignal::kCommanded, dof), "the unsaturated residual ratio");
-  const std::vector<double>& res = Column(log, rc, "the unsaturated residual ratio");
-  const std::vector<double>& sat = Column(log, "saturated", "the unsaturated residual ratio");
+  const std::vector<double>& c = RequireColumn(log, TauColumn(TauSignal::kCommanded, dof), "the unsaturated residual ratio");
+  const std::vector<double>& res = RequireColumn(log, rc, "the unsaturated residual ratio");
+  const std::vector<double>& sat = RequireColumn(log, "saturated", "the unsaturated residual ratio");
   const SampleRange r = SelectWindow(log, window);
   const std::vector<double>& t = log.column("t");
   const double T = Duration(t, r, "the unsaturated residual ratio");

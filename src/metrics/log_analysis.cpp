@@ -14,7 +14,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const std::vector<double>& Column(const sim::Log& log, std::string_view name, std::string_view purpose) {
+}  // namespace
+
+const std::vector<double>& RequireColumn(const sim::Log& log, std::string_view name, std::string_view purpose) {
   const int i = log.index(name);
   if (i < 0) {
     throw Error("metrics: log has no column '" + std::string(name) + "' (needed for " + std::string(purpose) + ")");
@@ -22,10 +24,8 @@ const std::vector<double>& Column(const sim::Log& log, std::string_view name, st
   return log.column(i);
 }
 
-}  // namespace
-
 double ColumnMean(const sim::Log& log, std::string_view column, const TimeWindow& window) {
-  const std::vector<double>& x = Column(log, column, "a column mean");
+  const std::vector<double>& x = RequireColumn(log, column, "a column mean");
   const SampleRange r = SelectWindow(log, window);
   if (r.size() < 2) return x[r.begin];
   const auto& t = log.column("t");
@@ -34,7 +34,7 @@ double ColumnMean(const sim::Log& log, std::string_view column, const TimeWindow
 }
 
 double ColumnMaxAbs(const sim::Log& log, std::string_view column, const TimeWindow& window) {
-  const std::vector<double>& x = Column(log, column, "a column peak");
+  const std::vector<double>& x = RequireColumn(log, column, "a column peak");
   const SampleRange r = SelectWindow(log, window);
   double m = 0.0;
   for (std::size_t k = r.begin; k < r.end; ++k) {
@@ -45,7 +45,7 @@ double ColumnMaxAbs(const sim::Log& log, std::string_view column, const TimeWind
 }
 
 double LargestRebound(const sim::Log& log, std::string_view column) {
-  const std::vector<double>& e = Column(log, column, "the largest rebound");
+  const std::vector<double>& e = RequireColumn(log, column, "the largest rebound");
   if (e.empty() || !(std::abs(e[0]) > 0.0)) return kNaN;
   double running_min = std::abs(e[0]);
   double worst = 0.0;
@@ -59,7 +59,7 @@ double LargestRebound(const sim::Log& log, std::string_view column) {
 }
 
 double MaxRelativeDeviation(const sim::Log& log, std::string_view column, double reference) {
-  const std::vector<double>& x = Column(log, column, "a relative deviation");
+  const std::vector<double>& x = RequireColumn(log, column, "a relative deviation");
   if (!std::isfinite(reference) || reference == 0.0) {
     throw Error("metrics: the reference value of a relative deviation must be finite and non-zero (got " +
                 FormatNumber(reference, 9) + ")");
@@ -73,8 +73,8 @@ double MaxRelativeDeviation(const sim::Log& log, std::string_view column, double
 }
 
 CommandReversals CommandSignReversals(const sim::Log& log, std::string_view command, std::string_view applied) {
-  const std::vector<double>& cmd = Column(log, command, "command reversals");
-  const std::vector<double>& f = Column(log, applied, "command reversals");
+  const std::vector<double>& cmd = RequireColumn(log, command, "command reversals");
+  const std::vector<double>& f = RequireColumn(log, applied, "command reversals");
   CommandReversals r;
   int last_sign = 0, not_following = 0;
   for (std::size_t k = 0; k < cmd.size(); ++k) {
@@ -89,13 +89,13 @@ CommandReversals CommandSignReversals(const sim::Log& log, std::string_view comm
 
 sim::Log SliceLog(const sim::Log& log, const std::vector<std::string>& columns, const TimeWindow& window) {
   std::vector<std::string> names = {"t"};
-  std::vector<const std::vector<double>*> src = {&Column(log, "t", "a log slice")};
+  std::vector<const std::vector<double>*> src = {&RequireColumn(log, "t", "a log slice")};
   for (const auto& c : columns) {
     if (std::find(names.begin(), names.end(), c) != names.end()) {
       throw Error("metrics: a log slice names column '" + c + "' twice (t is always included)");
     }
     names.push_back(c);
-    src.push_back(&Column(log, c, "a log slice"));
+    src.push_back(&RequireColumn(log, c, "a log slice"));
   }
   const SampleRange r = SelectWindow(log, window);
   std::vector<std::vector<double>> data;

@@ -9,6 +9,7 @@
 
 #include "study/study_internal.hpp"
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/metrics/log_analysis.hpp"
 #include "uvtrack/metrics/metrics.hpp"
 #include "uvtrack/output/table.hpp"
 
@@ -73,20 +74,6 @@ struct RunNumbers {
   bool keeps_tracking() const { return reached_end && rmse_window <= kTrackingLimit; }
 };
 
-double MeanOver(const sim::Log& log, const std::string& col, double from, double to) {
-  const auto& t = log.column("t");
-  const auto& v = log.column(col);
-  double s = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] >= from && t[k] <= to) {
-      s += v[k];
-      ++n;
-    }
-  }
-  return n > 0 ? s / n : std::nan("");
-}
-
 RunNumbers Measure(const CaseRuns& c, std::size_t i, double before_from, double fault_at, double from, double to) {
   RunNumbers r;
   const sim::RunResult& res = c.results[i];
@@ -99,12 +86,37 @@ RunNumbers Measure(const CaseRuns& c, std::size_t i, double before_from, double 
   r.rmse_window = stats.rmse;
   r.max_error = stats.max;
   r.rmse_before = metrics::PositionErrorStatistics(log, metrics::TimeWindow::Between(before_from, fault_at)).rmse;
-  r.mean_u = MeanOver(log, "u", from, to);
+  r.mean_u = metrics::ColumnMean(log, "u", w);
   r.saturated = metrics::SaturatedFraction(log, w);
   return r;
 }
 
 using Matrix = std::vector<std::vector<RunNumbers>>;  // [case][controller]
+
+/// Runs every case of `cases` on the study's scenario `file` (the case's faults set with --set), and
+/// measures each controller's run with `measure(runs, i, fault_free)`; the controllers' names into
+/// `controllers`. Only the fault-free case writes its logs when `log_fault_free`.
+template <typename MeasureFn>
+Matrix RunFaultCases(const StudyContext& ctx, StudyContent* out, const std::vector<FaultCase>& cases,
+                     const std::string& file, bool log_fault_free, MeasureFn measure,
+                     std::vector<std::string>* controllers) {
+  Matrix m;
+  for (const FaultCase& fc : cases) {
+    if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << fc.name << "\n";
+    std::vector<std::string> set;
+    if (!fc.faults.empty()) set.push_back("faults=" + fc.faults);
+    const CaseRuns c = RunCase(ctx, fc.name, LoadStudyScenario(kStudy, file, set),
+                               /*write_logs=*/log_fault_free && fc.faults.empty());
+    CountRuns(c, out);
+    if (controllers->empty()) {
+      for (const auto& s : c.summaries) controllers->push_back(s.controller);
+    }
+    std::vector<RunNumbers> row;
+    for (std::size_t i = 0; i < c.results.size(); ++i) row.push_back(measure(c, i, fc.faults.empty()));
+    m.push_back(row);
+  }
+  return m;
+}
 
 std::string Verdict(const RunNumbers& r) {
   if (!r.reached_end) return r.status;
@@ -132,26 +144,15 @@ StudyContent RunRemus100Faults(const StudyContext& ctx) {
 
   // ---- REMUS 100 ----
   const auto& cases = RemusCases();
-  Matrix m;
   std::vector<std::string> names;
   std::vector<RunNumbers> free_after;  // the fault-free runs over the verdict window (speed comparison)
-  for (const FaultCase& fc : cases) {
-    if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << fc.name << "\n";
-    std::vector<std::string> set;
-    if (!fc.faults.empty()) set.push_back("faults=" + fc.faults);
-    const CaseRuns c = RunCase(ctx, fc.name, LoadStudyScenario(kStudy, "helix.yaml", set),
-                               /*write_logs=*/fc.faults.empty());
-    CountRuns(c, &out);
-    if (names.empty()) {
-      for (const auto& s : c.summaries) names.push_back(s.controller);
-    }
-    std::vector<RunNumbers> row;
-    for (std::size_t i = 0; i < c.results.size(); ++i) {
-      row.push_back(Measure(c, i, kBaselineFrom, kFaultAt, fc.faults.empty() ? kBaselineFrom : kAfterFrom, kEnd));
-      if (fc.faults.empty()) free_after.push_back(Measure(c, i, kBaselineFrom, kFaultAt, kAfterFrom, kEnd));
-    }
-    m.push_back(row);
-  }
+  const Matrix m = RunFaultCases(
+      ctx, &out, cases, "helix.yaml", /*log_fault_free=*/true,
+      [&](const CaseRuns& c, std::size_t i, bool fault_free) {
+        if (fault_free) free_after.push_back(Measure(c, i, kBaselineFrom, kFaultAt, kAfterFrom, kEnd));
+        return Measure(c, i, kBaselineFrom, kFaultAt, fault_free ? kBaselineFrom : kAfterFrom, kEnd);
+      },
+      &names);
   auto index_of = [&](const std::string& case_name) {
     for (std::size_t k = 0; k < cases.size(); ++k) {
       if (cases[k].name == case_name) return k;
@@ -276,21 +277,11 @@ StudyContent RunRemus100Faults(const StudyContext& ctx) {
 
   // ---- BlueROV2 Heavy ----
   const auto& rov = RovCases();
-  Matrix rm;
   std::vector<std::string> rov_names;
-  for (const FaultCase& fc : rov) {
-    if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << fc.name << "\n";
-    std::vector<std::string> set;
-    if (!fc.faults.empty()) set.push_back("faults=" + fc.faults);
-    const CaseRuns c = RunCase(ctx, fc.name, LoadStudyScenario(kStudy, "bluerov2.yaml", set), false);
-    CountRuns(c, &out);
-    if (rov_names.empty()) {
-      for (const auto& s : c.summaries) rov_names.push_back(s.controller);
-    }
-    std::vector<RunNumbers> row;
-    for (std::size_t i = 0; i < c.results.size(); ++i) row.push_back(Measure(c, i, 60.0, kRovFaultAt, kRovFrom, kRovEnd));
-    rm.push_back(row);
-  }
+  const Matrix rm = RunFaultCases(
+      ctx, &out, rov, "bluerov2.yaml", /*log_fault_free=*/false,
+      [&](const CaseRuns& c, std::size_t i, bool) { return Measure(c, i, 60.0, kRovFaultAt, kRovFrom, kRovEnd); },
+      &rov_names);
   body << "## BlueROV2 Heavy: one thruster fails at 100 s\n\n"
        << "Position RMSE over [120, 200] s, m (before the failure, [60, 100) s, in brackets), and the fraction of the "
           "window with the allocation saturated.\n\n";

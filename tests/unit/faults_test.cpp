@@ -7,6 +7,7 @@
 #include <string>
 
 #include "uvtrack/common/error.hpp"
+#include "test_utilities/scenario_errors.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 #include "uvtrack/sim/faults.hpp"
 
@@ -28,15 +29,6 @@ simulation: {dt: 0.01, duration: 4}
 sim::RunResult RunText(const std::string& text, std::size_t i = 0) {
   const scenario::RunSetup r = scenario::Scenario::FromText(text, "test.yaml", ".", {}).Build(i);
   return r.simulator->Run(r.initial_state, r.seed);
-}
-
-std::string ScenarioError(const std::string& text) {
-  try {
-    scenario::Scenario::FromText(text, "test.yaml", ".", {});
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 /// Row index of time t in a log with step 0.01 s.
@@ -254,19 +246,19 @@ TEST(Faults, BadFaultDefinitionsAreRefusedWithFileLineKeyAndWhatToChange) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.fault);
-    const std::string err = ScenarioError(base + "faults:\n  - " + c.fault + "\n");
+    const std::string err = uvtrack::testing::ScenarioLoadError(base + "faults:\n  - " + c.fault + "\n");
     EXPECT_NE(err.find("test.yaml:10:"), std::string::npos) << err;  // the fault's line
     EXPECT_NE(err.find(c.key), std::string::npos) << err;
     EXPECT_NE(err.find(c.says), std::string::npos) << err;
   }
   // A stuck value outside the fin's or propeller's limits.
   const std::string fins = kFins;
-  const std::string fin = ScenarioError(fins + "faults:\n  - {type: stuck, actuator: rudder, at: 1, value: 30}\n");
+  const std::string fin = uvtrack::testing::ScenarioLoadError(fins + "faults:\n  - {type: stuck, actuator: rudder, at: 1, value: 30}\n");
   EXPECT_NE(fin.find("faults[0].value"), std::string::npos) << fin;
   EXPECT_NE(fin.find("cannot stick at 30 rad"), std::string::npos) << fin;
-  const std::string prop = ScenarioError(fins + "faults:\n  - {type: stuck, actuator: propeller, at: 1, value: 3000}\n");
+  const std::string prop = uvtrack::testing::ScenarioLoadError(fins + "faults:\n  - {type: stuck, actuator: propeller, at: 1, value: 3000}\n");
   EXPECT_NE(prop.find("n_max_rpm"), std::string::npos) << prop;
-  const std::string names = ScenarioError(fins + "faults:\n  - {type: failed, actuator: rudder_top, at: 1}\n");
+  const std::string names = uvtrack::testing::ScenarioLoadError(fins + "faults:\n  - {type: failed, actuator: rudder_top, at: 1}\n");
   EXPECT_NE(names.find("has: propeller, rudder, stern_plane"), std::string::npos) << names;
 }
 

@@ -14,6 +14,7 @@
 #include "uvtrack/actuation/fins_propeller.hpp"
 #include "uvtrack/actuation/registry.hpp"
 #include "uvtrack/common/error.hpp"
+#include "test_utilities/scenario_errors.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 #include "uvtrack/sim/simulator.hpp"
 
@@ -362,23 +363,14 @@ controllers:
 simulation: {dt: 0.01, control_period: 0.02, duration: 40}
 )";
 
-std::string ScenarioError(const std::string& text) {
-  try {
-    scenario::Scenario::FromText(text, "test.yaml", ".", {});
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(FinsPropellerScenario, UnknownAndBadKeysInTheFileAreRejectedWithTheKeyPath) {
   const std::string base = kOpenLoop;
-  const std::string unknown = ScenarioError(base + "actuation_overrides: {propeller: {diametr: 0.14}}\n");
+  const std::string unknown = uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {propeller: {diametr: 0.14}}\n");
   EXPECT_NE(unknown.find("diametr"), std::string::npos) << unknown;
-  const std::string zero = ScenarioError(base + "actuation_overrides: {propeller: {diameter: 0}}\n");
+  const std::string zero = uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {propeller: {diameter: 0}}\n");
   EXPECT_NE(zero.find("propeller.diameter"), std::string::npos) << zero;
   EXPECT_NE(zero.find("diameter must be a finite number > 0"), std::string::npos) << zero;
-  const std::string layout = ScenarioError(base + "actuation_overrides: {layout: plus}\n");
+  const std::string layout = uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {layout: plus}\n");
   EXPECT_NE(layout.find("unknown fin layout 'plus'; use cross or x"), std::string::npos) << layout;
 }
 

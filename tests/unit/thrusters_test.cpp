@@ -13,6 +13,7 @@
 
 #include "test_utilities/alloc_counter.hpp"
 #include "uvtrack/common/error.hpp"
+#include "test_utilities/scenario_errors.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::actuation {
@@ -770,15 +771,6 @@ scenario::Scenario LoadScenario(const std::string& text, const std::vector<std::
   return scenario::Scenario::FromText(text, "test.yaml", ".", sets);
 }
 
-std::string ScenarioError(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    LoadScenario(text, sets);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(ThrusterScenario, JhuRovLayoutHasFullAuthorityAndTwoPitchThrusters) {
   const scenario::Scenario s = LoadScenario(kJhuScenario);
   const scenario::RunSetup r = s.Build(0);
@@ -825,27 +817,27 @@ TEST(ThrusterScenario, ActuationOverridesSelectTheRealThrusters) {
 
 TEST(ThrusterScenario, BadThrusterKeysAreRejectedWithTheKeyPath) {
   const std::string base = kJhuScenario;
-  EXPECT_NE(ScenarioError(base + "actuation_overrides: {dynamics: propeller}\n").find("unknown dynamics 'propeller'; "
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {dynamics: propeller}\n").find("unknown dynamics 'propeller'; "
                                                                                    "use none, first_order, "
                                                                                    "propeller_speed, one_state or "
                                                                                    "two_state"),
             std::string::npos);
   // The physical models have no default parameters: the first missing one is named at its key.
-  const std::string one_state = ScenarioError(base + "actuation_overrides: {dynamics: one_state}\n");
+  const std::string one_state = uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {dynamics: one_state}\n");
   EXPECT_NE(one_state.find("actuation.rotor_inertia"), std::string::npos) << one_state;
   EXPECT_NE(one_state.find("one_state dynamics need rotor_inertia > 0"), std::string::npos) << one_state;
-  const std::string two_state = ScenarioError(
+  const std::string two_state = uvtrack::testing::ScenarioLoadError(
       base + "actuation_overrides: {dynamics: two_state, rotor_inertia: 0.01, fluid_density: 1000}\n");
   EXPECT_NE(two_state.find("actuation.blade_area"), std::string::npos) << two_state;
-  EXPECT_NE(ScenarioError(base + "actuation_overrides: {reversal_threshold: -1}\n").find("reversal threshold must be >= 0"),
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {reversal_threshold: -1}\n").find("reversal threshold must be >= 0"),
             std::string::npos);
-  EXPECT_NE(ScenarioError(base + "actuation_overrides: {dynamics: propeller_speed, thrust_coefficient: 0}\n")
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {dynamics: propeller_speed, thrust_coefficient: 0}\n")
                 .find("need thrust_coefficient > 0"),
             std::string::npos);
-  EXPECT_NE(ScenarioError(base + "actuation_overrides: {reversal_thresh: 5}\n").find("reversal_thresh"),
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base + "actuation_overrides: {reversal_thresh: 5}\n").find("reversal_thresh"),
             std::string::npos);
-  EXPECT_NE(ScenarioError(base + "actuation: {type: generalized_force}\n").find("not both"), std::string::npos);
-  EXPECT_NE(ScenarioError(base, {"actuation_file=no_such_layout"}).find("unknown actuation file 'no_such_layout'"),
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base + "actuation: {type: generalized_force}\n").find("not both"), std::string::npos);
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(base, {"actuation_file=no_such_layout"}).find("unknown actuation file 'no_such_layout'"),
             std::string::npos);
   const std::string no_file = R"(
 name: x
@@ -855,7 +847,7 @@ reference: {trajectory: {type: constant, position: [0, 0, 0]}}
 controllers: [{name: hold, type: pid, kp: [1, 1, 1, 1, 1, 1]}]
 simulation: {dt: 0.01, duration: 1}
 )";
-  EXPECT_NE(ScenarioError(no_file).find("actuation_overrides modify an 'actuation_file'"), std::string::npos);
+  EXPECT_NE(uvtrack::testing::ScenarioLoadError(no_file).find("actuation_overrides modify an 'actuation_file'"), std::string::npos);
   // The inline form accepts the new keys too.
   const std::string inline_form = R"(
 name: x
@@ -871,7 +863,7 @@ reference: {trajectory: {type: constant, position: [0, 0, 0]}}
 controllers: [{name: hold, type: pid, kp: [1, 1, 1, 1, 1, 1]}]
 simulation: {dt: 0.01, duration: 1}
 )";
-  EXPECT_EQ(ScenarioError(inline_form), "");
+  EXPECT_EQ(uvtrack::testing::ScenarioLoadError(inline_form), "");
 }
 
 }  // namespace

@@ -15,6 +15,10 @@
 
 namespace uvtrack::metrics {
 
+/// The column `name` of the log; throws uvtrack::Error naming the column and `purpose` (what needed
+/// it, e.g. "a column mean") when the log has none. For the metric functions built on a log.
+const std::vector<double>& RequireColumn(const sim::Log& log, std::string_view name, std::string_view purpose);
+
 /// Time-weighted mean of a column over the window, (1/T) ∫ x dt (trapezoidal rule); with a single
 /// sample in the window, that sample.
 double ColumnMean(const sim::Log& log, std::string_view column, const TimeWindow& window = {});
