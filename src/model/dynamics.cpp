@@ -390,6 +390,10 @@ Matrix6 DampingForceJacobian(const VehicleParams& p, const HullConstants& hull, 
   return J;
 }
 
+Matrix6 HydrodynamicDerivatives(const VehicleParams& p, const Vector6& nu_r) {
+  return -(AddedMassCoriolisForceJacobian(p, nu_r) + DampingForceJacobian(p, nu_r));
+}
+
 Eigen::Matrix<double, 6, 3> RestoringForceJacobian(const VehicleParams& p, const Matrix3& R_NB) {
   const Vector3 down_B = R_NB.transpose().col(2);
   const Matrix3 S_down = Skew(down_B);

@@ -5,6 +5,7 @@
 // published steady speed; depth and heading steps with the torpedo autopilot through the reference
 // model and unfiltered. Criteria fixed before the first evaluation (section 3 of the page).
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <sstream>
 
@@ -12,7 +13,9 @@
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/metrics/log_analysis.hpp"
 #include "uvtrack/metrics/manoeuvres.hpp"
+#include "uvtrack/model/dynamics.hpp"
 #include "uvtrack/output/table.hpp"
+#include "uvtrack/scenario/scenario.hpp"
 
 namespace uvtrack::study::internal {
 
@@ -122,6 +125,40 @@ struct CurvePoint {
   double balance = 0.0;  ///< balance root at the measured rpm, m/s
 };
 
+/// Linearized sway-yaw and heave-pitch derivatives of a vehicle's hull at straight flight
+/// (model::HydrodynamicDerivatives) and the directional stability of the linear sway-yaw motion.
+struct Derivatives {
+  double Yv = 0, Yr = 0, Nv = 0, Nr = 0, Zw = 0, Zq = 0, Mw = 0, Mq = 0;
+  std::complex<double> lambda1, lambda2;  ///< eigenvalues of the linear sway-yaw system, 1/s
+};
+
+Derivatives HullDerivatives(const model::VehicleParams& p, double U) {
+  Vector6 nu = Vector6::Zero();
+  nu[0] = U;
+  const Matrix6 H = model::HydrodynamicDerivatives(p, nu);
+  Derivatives d;
+  d.Yv = H(1, 1), d.Yr = H(1, 5), d.Nv = H(5, 1), d.Nr = H(5, 5);
+  d.Zw = H(2, 2), d.Zq = H(2, 4), d.Mw = H(4, 2), d.Mq = H(4, 4);
+  // M [v r]' = (H - dC_RB(nu)nu/dnu) [v r]' in the sway-yaw block (roll decoupled at straight flight
+  // only for z_g = 0; the block is the classic directional-stability test, Fossen 2021 section 7.1).
+  const Matrix6 M = model::RigidBodyMassMatrix(p) + p.M_A;
+  const Matrix6 A = H - model::CoriolisForceJacobian(model::RigidBodyMassMatrix(p), nu);
+  Eigen::Matrix2d Ms, As;
+  Ms << M(1, 1), M(1, 5), M(5, 1), M(5, 5);
+  As << A(1, 1), A(1, 5), A(5, 1), A(5, 5);
+  const Eigen::Matrix2d S = Ms.inverse() * As;
+  const double tr = S.trace(), det = S.determinant();
+  const std::complex<double> disc = std::sqrt(std::complex<double>(tr * tr / 4.0 - det, 0.0));
+  d.lambda1 = tr / 2.0 + disc;
+  d.lambda2 = tr / 2.0 - disc;
+  return d;
+}
+
+std::string Eigen2(const std::complex<double>& l) {
+  if (std::abs(l.imag()) < 1e-12) return Num(l.real(), 4);
+  return Num(l.real(), 4) + (l.imag() > 0 ? " + " : " - ") + Num(std::abs(l.imag()), 4) + "i";
+}
+
 std::vector<double> Speed(const sim::Log& log) {
   const auto& u = log.column("u");
   const auto& v = log.column("v");
@@ -178,6 +215,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
   const double sw20 = 20.0 * kPi / 180.0, sw10 = 10.0 * kPi / 180.0;
   std::vector<VehicleResults> res;
   std::vector<CurvePoint> curve;
+  output::Json derivatives_json = output::Json::Object();  // filled with the tables
   for (const Vehicle& v : Vehicles()) {
     if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": " << v.name << "\n";
     const std::vector<std::string> set = {"vehicle=" + v.name};
@@ -457,6 +495,60 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
             "the last 20 s of a 150 s run from rest (the last row is the full-propulsion run of the first table).\n\n"
          << ct.Markdown() << "\n";
   }
+  {
+    // Linearized hull derivatives at 2.5 m/s against Prestero's published coefficients.
+    constexpr double kU = 2.5;
+    struct Col {
+      std::string label;
+      Derivatives d;
+    };
+    std::vector<Col> cols;
+    for (const char* name : {"remus100", "remus100_full", "remus100_prestero"}) {
+      cols.push_back({name, HullDerivatives(scenario::LoadVehicle(name).params, kU)});
+    }
+    // Prestero (2001) Table B.1 (vehicles/remus100_prestero.yaml): Y_uv, Y_ur, N_uv, N_ur, Z_uw,
+    // Z_uq, M_uw, M_uq times U.
+    Derivatives pub;
+    pub.Yv = -28.6 * kU, pub.Yr = 5.22 * kU, pub.Nv = -24.0 * kU, pub.Nr = -2.00 * kU;
+    pub.Zw = -28.6 * kU, pub.Zq = -5.22 * kU, pub.Mw = 24.0 * kU, pub.Mq = -2.00 * kU;
+    std::vector<std::string> header = {"derivative at U = 2.5 m/s"};
+    for (const auto& c : cols) header.push_back(c.label);
+    header.push_back("Prestero (2001) coefficient x U");
+    output::TextTable dt(header);
+    auto drow = [&](const std::string& what, double Derivatives::*f) {
+      std::vector<std::string> cells = {what};
+      for (const auto& c : cols) cells.push_back(Num(c.d.*f + 0.0, 4));  // + 0.0: no "-0"
+      cells.push_back(Num(pub.*f, 4));
+      dt.AddRow(cells);
+    };
+    drow("Y_v, N s/m", &Derivatives::Yv);
+    drow("Y_r, N s/rad", &Derivatives::Yr);
+    drow("N_v, N s", &Derivatives::Nv);
+    drow("N_r, N m s/rad", &Derivatives::Nr);
+    drow("Z_w, N s/m", &Derivatives::Zw);
+    drow("Z_q, N s/rad", &Derivatives::Zq);
+    drow("M_w, N s", &Derivatives::Mw);
+    drow("M_q, N m s/rad", &Derivatives::Mq);
+    std::vector<std::string> e1 = {"sway-yaw eigenvalues (fins at zero), 1/s"};
+    for (const auto& c : cols) e1.push_back(Eigen2(c.d.lambda1) + ", " + Eigen2(c.d.lambda2));
+    e1.push_back("");
+    dt.AddRow(e1);
+    for (const auto& c : cols) {
+      output::Json x = output::Json::Object();
+      x.Set("Y_v", c.d.Yv + 0.0), x.Set("Y_r", c.d.Yr + 0.0), x.Set("N_v", c.d.Nv + 0.0), x.Set("N_r", c.d.Nr + 0.0);
+      x.Set("Z_w", c.d.Zw + 0.0), x.Set("Z_q", c.d.Zq + 0.0), x.Set("M_w", c.d.Mw + 0.0), x.Set("M_q", c.d.Mq + 0.0);
+      x.Set("sway_yaw_eigenvalue_real_parts",
+            output::Json::Array(std::vector<double>{c.d.lambda1.real(), c.d.lambda2.real()}));
+      derivatives_json.Set(c.label, x);
+    }
+    body << "### Linearized hull derivatives (model::HydrodynamicDerivatives)\n\n"
+         << "At straight flight, 2.5 m/s: the slopes of the added-mass Coriolis, damping and hull force in v, r, w, q "
+            "(rigid-body terms excluded, as in coefficient tables). remus100_fins has the hull of remus100_full; its "
+            "fins in PVS's form (inflow none) see the deflection only, not the flow angle, so they add no slope. The "
+            "eigenvalues are those of the linear sway-yaw motion M [v r]' = (H - dC_RB/dnu) [v r]'; a positive one "
+            "means the hull alone is directionally unstable (docs/vehicle_model.md, \"Stability derivatives\").\n\n"
+         << dt.Markdown() << "\n";
+  }
   body << "Definitions: docs/metrics.md, \"Manoeuvring tests\". Full rudder is 15 deg on remus100_fins and the "
           "constant 4.466 N m yaw moment (the 15 deg moment at 2.5 m/s) on the generalized-force models; full stern "
           "planes 15 deg and 6.252 N m.\n";
@@ -503,6 +595,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
     cj.Push(x);
   }
   d.Set("speed_against_rpm", cj);
+  d.Set("hull_derivatives_at_2.5_mps", derivatives_json);
   out.details = d;
   return out;
 }

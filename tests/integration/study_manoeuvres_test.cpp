@@ -34,7 +34,8 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   }
   const std::string json = testing::ReadFile(out / "report.json");
   for (const char* v : {"\"remus100\"", "\"remus100_full\"", "\"remus100_fins\"", "\"tactical_diameter\"",
-                        "\"zigzag20_overshoots_deg\"", "\"fin_moment_ratio\"", "\"speed_against_rpm\""}) {
+                        "\"zigzag20_overshoots_deg\"", "\"fin_moment_ratio\"", "\"speed_against_rpm\"",
+                        "\"hull_derivatives_at_2.5_mps\"", "\"remus100_prestero\""}) {
     EXPECT_NE(json.find(v), std::string::npos) << v;
   }
   EXPECT_EQ(json.find("\"tactical_diameter\": null"), std::string::npos) << "a turn did not reach 180 deg";

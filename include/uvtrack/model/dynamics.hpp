@@ -97,6 +97,17 @@ Matrix6 HullForceJacobian(const HullTerms& h, const Matrix6& D_lin, const Vector
 /// HullForceJacobian from precomputed constants.
 Matrix6 HullForceJacobian(const HullConstants& h, const Vector6& nu_r);
 
+/// Hydrodynamic derivatives at nu_r: dF/dnu_r of F = -(C_A(nu_r) nu_r + D(nu_r) nu_r), the added-mass
+/// Coriolis, damping and hull force on the right-hand side of the equations of motion (SNAME sign:
+/// F_sway = Y_v v + Y_r r + ... near nu_r). At straight flight nu_r = (U, 0, 0, 0, 0, 0) the entries
+/// are the linearized "stability derivatives" of coefficient tables (Prestero 2001; Fossen 2021
+/// section 7.1): row sway, column sway is Y_v, (sway, yaw) Y_r, (yaw, sway) N_v, (heave, heave)
+/// Z_w, ... (0-based rows and columns surge, sway, heave, roll, pitch, yaw). Rigid-body terms
+/// (C_RB, M_RB) and the restoring force are not included, as in those tables; the actuation's
+/// forces (fins) are not either. |x| terms differentiate with sign(0) = 0 (DampingForceJacobian).
+/// docs/vehicle_model.md, "Stability derivatives".
+Matrix6 HydrodynamicDerivatives(const VehicleParams& p, const Vector6& nu_r);
+
 /// d g / d delta for the body-frame rotation perturbation R_NB Exp(S(delta)), delta in B:
 ///   -[(W - B) S(R^T e3); S(W r_g - B r_b) S(R^T e3)]   (d(R^T e3) = S(R^T e3) delta).
 Eigen::Matrix<double, 6, 3> RestoringForceJacobian(const VehicleParams& p, const Matrix3& R_NB);
