@@ -4,6 +4,7 @@ project(uvtrack VERSION 0.1.0 LANGUAGES CXX)
 option(UVTRACK_BUILD_TESTS "Build the test suite" ON)
 option(UVTRACK_BUILD_EXAMPLES "Build the examples" ON)
 option(UVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+option(UVTRACK_WITH_PYTHON "Build the Python module when pybind11 is found (docs/python.md)" ON)
 option(UVTRACK_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only, docs/fuzzing.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -61,6 +62,9 @@ if(UVTRACK_BUILD_BENCHMARKS)
 endif()
 if(UVTRACK_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+if(UVTRACK_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- install and exported package ----

@@ -11,6 +11,7 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev
   gnuplot-nox
   libsqlite3-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 FUZZ_PACKAGES=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev

@@ -141,6 +141,10 @@ class Simulator {
   const Plant& plant() const { return *plant_; }
   const control::Controller& controller() const { return *controller_; }
   const reference::ReferenceGenerator& reference() const { return *reference_; }
+  /// The shared parts, to build another simulator on the same plant and reference (e.g. with a
+  /// controller written in Python, docs/python.md).
+  const std::shared_ptr<const Plant>& shared_plant() const { return plant_; }
+  const std::shared_ptr<const reference::ReferenceGenerator>& shared_reference() const { return reference_; }
   control::ControlContext context() const;
 
  private:

@@ -1,0 +1,150 @@
+# Tests of the Python module (docs/python.md). Run by ctest as `python.bindings` with
+# PYTHONPATH=<build>/python, from the project root.
+import math
+
+import numpy as np
+import pytest
+
+import uvtrack
+
+DEFAULT = "scenarios/default.yaml"
+SHORT = ["simulation.duration=10", "metrics.t_from=2"]
+
+
+def test_version_is_the_project_version():
+    parts = uvtrack.__version__.split(".")
+    assert len(parts) == 3 and all(p.isdigit() for p in parts)
+
+
+def test_load_and_run_gives_the_log_as_numpy_views_and_the_metrics():
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    assert s.controllers == ["pid", "computed_torque"]
+    r = s.run("pid")
+    assert r.status == "reached_end"
+    assert r.controller == "pid"
+    assert r.t_end == pytest.approx(10.0)
+    t = r.column("t")
+    assert isinstance(t, np.ndarray) and t.dtype == np.float64
+    assert t[0] == 0.0 and t[-1] == pytest.approx(10.0)
+    assert np.all(np.diff(t) > 0)
+    # No copy: the array views memory owned by the run and cannot be written.
+    assert not t.flags.writeable and not t.flags.owndata
+    with pytest.raises(ValueError):
+        t[0] = 1.0
+    log = r.log
+    assert set(["t", "x", "y", "z", "u", "err.pos"]) <= set(log)
+    assert all(len(v) == len(t) for v in log.values())
+    m = r.metrics
+    assert math.isfinite(m["pos_rmse"]) and m["pos_rmse"] > 0.0
+    # The metric is the RMS of the logged position error over the window (t >= the scenario's t_from).
+    assert r.events == []
+
+
+def test_views_outlive_the_run_object():
+    r = uvtrack.Scenario.load(DEFAULT, SHORT).run(0)
+    x = r.column("x")
+    expected = x.copy()
+    del r
+    assert np.array_equal(x, expected)
+
+
+def test_runs_are_deterministic_and_the_seed_changes_the_realization():
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    a, b = s.run(0, seed=3), s.run(0, seed=3)
+    assert np.array_equal(a.column("x"), b.column("x"))
+    c = s.run(0, seed=4)  # the default scenario perturbs the plant by a seeded +-10 %
+    assert not np.array_equal(a.column("x"), c.column("x"))
+
+
+def test_fields_read_and_write_through_their_vector_archive_names():
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    names = s.fields()
+    assert "simulation.duration" in names and "controllers[0].kp[0]" in names
+    assert s.values(["simulation.duration"]) == {"simulation.duration": 10.0}
+    kp = s.values(["controllers[0].kp"])
+    assert list(kp) == ["controllers[0].kp[%d]" % i for i in range(6)]
+    edited = s.with_values({"simulation.duration": 4.0, "controllers[0].kp[0]": 2.0 * kp["controllers[0].kp[0]"]})
+    assert edited.values(["simulation.duration"])["simulation.duration"] == 4.0
+    assert s.values(["simulation.duration"])["simulation.duration"] == 10.0  # the original is unchanged
+    assert edited.run(0).t_end == pytest.approx(4.0)
+    assert "duration: 4" in edited.resolved_yaml()
+
+
+def test_bad_input_raises_with_the_location_and_key():
+    with pytest.raises(uvtrack.Error) as e:
+        uvtrack.Scenario.from_text(open(DEFAULT).read() + "bogus_key: 1\n", "mine.yaml")
+    assert "mine.yaml" in str(e.value) and "bogus_key" in str(e.value)
+    assert issubclass(uvtrack.Error, ValueError)
+    with pytest.raises(uvtrack.Error) as e:
+        uvtrack.Scenario.load(DEFAULT, ["simulation.dt=-1"])
+    assert "simulation.dt" in str(e.value)
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    with pytest.raises(KeyError):
+        s.run("no_such_controller")
+    with pytest.raises(IndexError):
+        s.run(5)
+    with pytest.raises(KeyError):
+        s.run(0).column("no_such_column")
+    with pytest.raises(uvtrack.Error):
+        s.with_values({"no.such.field": 1.0})
+
+
+class PositionPD:
+    """A proportional-derivative law on the NED position error rotated into the body frame, and on
+    the heading: enough to follow the default scenario's slow helix (prototyping example of
+    docs/python.md)."""
+
+    def __init__(self):
+        self.calls = 0
+        self.times = []
+
+    def __call__(self, t, eta, nu, eta_d, nu_d):
+        self.calls += 1
+        self.times.append(t)
+        psi = eta[5]
+        c, s = np.cos(psi), np.sin(psi)
+        e_n = eta_d[:3] - eta[:3]
+        e_b = np.array([c * e_n[0] + s * e_n[1], -s * e_n[0] + c * e_n[1], e_n[2]])
+        e_psi = (eta_d[5] - psi + np.pi) % (2 * np.pi) - np.pi
+        tau = np.zeros(6)
+        tau[:3] = 60.0 * e_b + 80.0 * (nu_d[:3] - nu[:3])
+        tau[3] = -20.0 * eta[3] - 8.0 * nu[3]
+        tau[4] = -20.0 * eta[4] - 8.0 * nu[4]
+        tau[5] = 20.0 * e_psi + 8.0 * (nu_d[5] - nu[5])
+        return tau
+
+
+def test_a_python_callable_drives_the_run_at_the_control_rate():
+    s = uvtrack.Scenario.load(DEFAULT, ["simulation.duration=20", "metrics.t_from=10"])
+    law = PositionPD()
+    r = s.run(law)
+    assert r.status == "reached_end" and r.controller == "python"
+    # Called once per control period (0.02 s) at t = 0, 0.02, ..., 20 s (the final sample included).
+    assert law.calls == 1001
+    assert law.times[0] == 0.0 and law.times[1] == pytest.approx(0.02) and law.times[-1] == pytest.approx(20.0)
+    # It tracks: the position error shrinks from the 2.24 m initial offset.
+    err = r.column("err.pos")
+    assert err[0] > 2.0 and err[-1] < 0.5 * err[0]
+    # What it returned is what the log records as the commanded force.
+    assert np.all(np.isfinite(r.column("tau_cmd.X")))
+    idle = s.run(lambda t, eta, nu, eta_d, nu_d: np.zeros(6))
+    assert np.all(idle.column("tau_cmd.X") == 0.0)
+    assert r.metrics["pos_rmse"] < idle.metrics["pos_rmse"]
+
+
+def test_a_python_controller_error_is_raised_by_run():
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    with pytest.raises(ValueError, match="six numbers"):
+        s.run(lambda *a: [1.0, 2.0])
+    with pytest.raises(ValueError, match="non-finite"):
+        s.run(lambda *a: [float("nan")] * 6)
+
+    def broken(t, *a):
+        if t > 1.0:
+            raise RuntimeError("law failed")
+        return np.zeros(6)
+
+    with pytest.raises(RuntimeError, match="law failed"):
+        s.run(broken)
+    with pytest.raises(TypeError):
+        s.run(3.5)
