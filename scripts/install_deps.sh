@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages uvtrack needs to build, test and plot.
+# Installs the Debian packages uvtrack needs to build, test and plot (chromium: the headless
+# browser the report.html test renders the pages in, tests/integration/html_report_browser_test.sh).
 # With --fuzz, also those of the libFuzzer harnesses (clang and libFuzzer, `make fuzz`,
 # docs/fuzzing.md); `make deps` (and so `make test` and CI) does not install them.
 # Only packages that are missing are installed; uses sudo when not root.
@@ -11,6 +12,7 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev
   gnuplot-nox
   libsqlite3-dev
+  chromium
 )
 FUZZ_PACKAGES=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
