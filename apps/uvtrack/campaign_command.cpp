@@ -144,10 +144,11 @@ int RunCampaignCommand(const CampaignCommand& cmd, bool quiet) {
   const campaign::Summary s = campaign::ReadSummary(cmd.out_dir);
   campaign::WriteSummaryFiles(cmd.out_dir, s);
   MaybePlot(cmd.out_dir, s, cmd.plots);
+  campaign::WriteHtmlReport(cmd.out_dir, s, cmd.plots);
   std::cout << campaign::SummaryMarkdown(s);
   std::cout << "campaign " << c.name << ": " << s.done << " runs (" << o.done_now << " this session, " << o.done_before
             << " already stored), " << s.failures << " did not reach their end; results in " << cmd.out_dir
-            << " (campaign.sqlite, summary.md, summary.json)\n";
+            << " (campaign.sqlite, summary.md, summary.json, report.html)\n";
   return 0;
 }
 
@@ -155,8 +156,9 @@ int RunCampaignReportCommand(const std::string& out_dir, bool plots) {
   const campaign::Summary s = campaign::ReadSummary(out_dir);
   campaign::WriteSummaryFiles(out_dir, s);
   MaybePlot(out_dir, s, plots);
+  campaign::WriteHtmlReport(out_dir, s, plots);
   std::cout << campaign::SummaryMarkdown(s);
-  std::cout << "summary written to " << out_dir << "/summary.md and summary.json\n";
+  std::cout << "summary written to " << out_dir << "/summary.md, summary.json and report.html\n";
   return 0;
 }
 

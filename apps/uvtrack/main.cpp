@@ -261,7 +261,7 @@ int Reproduce(const std::string& name, const std::string& out_dir, bool list, bo
     std::cout << "  " << (c.pass ? "pass " : "FAIL ") << std::left << std::setw(34) << c.name << " ours "
               << FormatNumber(c.ours, 4) << " " << c.unit << "\n";
   }
-  std::cout << "report written to " << out_dir << "/report.md\n";
+  std::cout << "report written to " << out_dir << "/report.md and report.html\n";
   return fail_on_check && r.passed() != r.checks.size() ? kExitCheckFailed : 0;
 }
 
@@ -326,7 +326,7 @@ int main(int argc, char** argv) {
   CLI::App* show = app.add_subcommand("show", "show a vehicle: resolved matrices and provenance");
   show->add_option("what", show_what, "vehicle")->required()->check(CLI::IsMember({"vehicle"}));
   show->add_option("name", show_name, "vehicle name or path to a vehicle file")->required();
-  CLI::App* reproduce = app.add_subcommand("reproduce", "run a paper's reproduction study and write report.json, report.md and figures");
+  CLI::App* reproduce = app.add_subcommand("reproduce", "run a paper's reproduction study and write report.json, report.md, report.html and figures");
   reproduce->add_option("study", study_name, "study name (see --list)");
   reproduce->add_option("--out", out_dir, "output folder (replaced when the study completes)");
   reproduce->add_flag("--list", list_studies, "list the studies");
@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
   campaign->add_flag("-q,--quiet", quiet, "no progress on stderr");
   std::string report_dir;
   CLI::App* campaign_report =
-      app.add_subcommand("campaign-report", "re-render a campaign's summary.md and summary.json from its database");
+      app.add_subcommand("campaign-report", "re-render a campaign's summary.md, summary.json and report.html from its database");
   campaign_report->add_option("dir", report_dir, "the campaign's --out folder")->required();
   campaign_report->add_flag("--no-plots", campaign_no_plots, "do not draw the robustness matrix (gnuplot)");
 

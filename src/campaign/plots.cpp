@@ -115,6 +115,9 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
   gp << "plot " << GpString(base + ".dat")
      << " using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette, '' using 1:2:(sprintf('%.3g', $3)) with labels\n";
   gp << "unset output\n";
+  // The same figure as SVG (inlined by report.html, docs/reports.md).
+  gp << "set terminal svg size " << width << "," << height << " noenhanced font 'Sans,10' background '#ffffff'\n";
+  gp << "set output " << GpString(base + ".svg") << "\nreplot\nunset output\n";
   output::WriteTextFile(dir / (base + ".gp"), gp.str());
 
   const std::string cmd = "cd " + ShellQuote(dir.string()) + " && gnuplot " + ShellQuote(base + ".gp") + " 2>&1";
@@ -126,12 +129,13 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
   std::size_t n = 0;
   while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
   const int st = pclose(p);
-  const fs::path png = dir / (base + ".png");
-  std::error_code ec;
-  if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0 || fs::file_size(png, ec) == 0 || ec) {
+  const fs::path png = dir / (base + ".png"), svg = dir / (base + ".svg");
+  std::error_code ec, ec_svg;
+  if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0 || fs::file_size(png, ec) == 0 || ec ||
+      fs::file_size(svg, ec_svg) == 0 || ec_svg) {
     throw Error("gnuplot failed on " + (dir / (base + ".gp")).string() + ": " + (output.empty() ? "no output" : output));
   }
-  return {png};
+  return {png, svg};
 }
 
 }  // namespace uvtrack::campaign

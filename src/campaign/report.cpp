@@ -11,6 +11,7 @@
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/metrics/metrics.hpp"
+#include "uvtrack/output/html_report.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
@@ -290,6 +291,29 @@ std::string SummaryJson(const Summary& s) {
   }
   j.Set("groups", groups);
   return j.Dump(2) + "\n";
+}
+
+void WriteHtmlReport(const fs::path& out_dir, const Summary& s, bool plots) {
+  std::string md = SummaryMarkdown(s);
+  // What the page adds to summary.md: where the rest is (the Files section links every entry).
+  md += "\n## Data\n\n- [campaign.sqlite](campaign.sqlite): every run, its values and metrics (docs/campaigns.md)\n"
+        "- [summary.json](summary.json): the statistics of every metric, [summary.md](summary.md): this page's text\n";
+  std::error_code ec;
+  if (fs::is_directory(out_dir / "worst", ec)) md += "- [worst/](worst/): the logs of the worst runs (--keep-worst)\n";
+  if (fs::is_directory(out_dir / "logs", ec)) md += "- [logs/](logs/): every run's log (--keep-logs)\n";
+  output::HtmlReportOptions html;
+  html.title = "uvtrack campaign " + s.name;
+  html.render.base_dir = out_dir;
+  html.render.cell_class = [](const output::HtmlCell& c) {
+    if (c.column != "failure rate" || c.text.empty()) return std::string();
+    return std::string(c.text == "0" ? "pass" : "fail");
+  };
+  html.figure_dirs = {"plots"};
+  html.plots = plots;
+  html.source_name = "summary.md";
+  const fs::path tmp = out_dir / "report.html.tmp";
+  output::WriteHtmlReport(tmp, md, html);
+  fs::rename(tmp, out_dir / "report.html");
 }
 
 void WriteSummaryFiles(const fs::path& out_dir, const Summary& s) {

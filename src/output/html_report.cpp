@@ -494,8 +494,8 @@ std::string RenderHtmlReport(std::string_view markdown, const HtmlReportOptions&
   if (!options.plots) {
     figures_section += "<p class=\"note\">Figures are off (--no-plots): this page has no figures.</p>\n";
   } else if (figures == 0) {
-    figures_section += "<p class=\"note\">No figures: none was drawn (is gnuplot installed? see the command's "
-                       "warnings; `make deps` installs it).</p>\n";
+    figures_section += "<p class=\"note\">No figures: this report draws none, or gnuplot was not available (see "
+                       "the command's warnings; <code>make deps</code> installs it).</p>\n";
   } else if (fig.empty()) {
     figures_section += "<p class=\"note\">All " + std::to_string(figures) + " figures are shown above, beside their "
                        "results.</p>\n";

@@ -14,6 +14,7 @@
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/metrics/path_metrics.hpp"
 #include "uvtrack/output/csv.hpp"
+#include "uvtrack/output/html_report.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/plot_thinning.hpp"
 #include "uvtrack/output/plots.hpp"
@@ -353,6 +354,36 @@ RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt,
   return sum;
 }
 
+/// compare's report.html (docs/reports.md): metrics.md's table with the status row coloured, a
+/// line per run, the figures of plots/ inlined. Written into the staging folder before it is committed.
+void WriteCompareHtml(const Scenario& s, const std::vector<RunSummary>& sums, const fs::path& dir,
+                      const std::string& metrics_table, bool plots) {
+  std::ostringstream md;
+  md << "# Compare `" << s.name() << "`\n\n"
+     << "`uvtrack compare`: " << sums.size() << " controllers on identical conditions (the same plant, reference, "
+     << "environment and seed); `resolved_scenario.yaml` is the scenario as run. The status row is green for a run "
+     << "that reached its end, red otherwise.\n\n"
+     << metrics_table << "\n## Runs\n\n";
+  for (const auto& r : sums) {
+    md << "- [" << r.controller << "](" << r.controller << "/) (`" << r.controller_type << "`): "
+       << sim::ToString(r.status);
+    if (!r.reason.empty()) md << " — " << r.reason;
+    md << ", t_end " << FormatNumber(r.t_end, 6) << " s, [log.csv](" << r.controller << "/log.csv), [metrics.json]("
+       << r.controller << "/metrics.json)\n";
+  }
+  output::HtmlReportOptions html;
+  html.title = "uvtrack compare " + s.name();
+  html.render.base_dir = dir;
+  html.render.cell_class = [](const output::HtmlCell& c) {
+    if (c.row != "status" || c.column == "metric" || c.column == "unit") return std::string();
+    return std::string(c.text == "reached_end" ? "pass" : "fail");
+  };
+  html.figure_dirs = {"plots"};
+  html.plots = plots;
+  html.source_name = "metrics.md";
+  output::WriteHtmlReport(dir / "report.html", md.str(), html);
+}
+
 }  // namespace
 
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir, const RunOutputOptions& opt) {
@@ -384,11 +415,13 @@ std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_d
   for (const auto& r : sums) runs.Push(RunSummaryJson(r));
   all.Set("runs", runs);
   WriteText(stage.dir() / "metrics.json", all.Dump(2) + "\n");
-  WriteText(stage.dir() / "metrics.md", "# " + s.name() + "\n\n" + MetricsTable(sums, true));
+  const std::string metrics_table = MetricsTable(sums, true);
+  WriteText(stage.dir() / "metrics.md", "# " + s.name() + "\n\n" + metrics_table);
   WriteText(stage.dir() / "resolved_scenario.yaml", s.ResolvedYaml());
   std::vector<output::PlotSeries> series;
   for (std::size_t i = 0; i < sums.size(); ++i) series.push_back({sums[i].controller, &plot_logs[i]});
   MaybePlot(s, series, stage.dir() / "plots", s.name(), opt);
+  WriteCompareHtml(s, sums, stage.dir(), metrics_table, opt.plots);
   stage.Commit();
   return sums;
 }

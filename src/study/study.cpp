@@ -8,6 +8,7 @@
 
 #include "study/study_internal.hpp"
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/output/html_report.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
@@ -206,6 +207,15 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
      << ChecksTable(content.checks) << "\n"
      << content.body_md;
   output::WriteTextFile(ctx.dir / "report.md", md.str());
+  // report.html (docs/reports.md): the same text, the figures inlined; staged like the rest.
+  output::HtmlReportOptions html;
+  html.title = "uvtrack reproduce " + name;
+  html.render.base_dir = ctx.dir;
+  html.figure_dirs = {"figures"};
+  html.plots = options.plots;
+  html.list_subfolders = {"runs"};
+  html.source_name = "report.md";
+  output::WriteHtmlReport(ctx.dir / "report.html", md.str(), html);
   stage.Commit();
   return out;
 }

@@ -819,7 +819,7 @@ TEST_F(CliTest, CompareWritesPerControllerFoldersAndPrintsTheTable) {
   EXPECT_TRUE(Contains(r.out, "pos_rmse")) << r.out;
   EXPECT_EQ(ListDir(Out(), true),
             (std::vector<std::string>{"ct", "ct/log.csv", "ct/metrics.json", "metrics.json", "metrics.md", "pid",
-                                      "pid/log.csv", "pid/metrics.json", "resolved_scenario.yaml"}));
+                                      "pid/log.csv", "pid/metrics.json", "report.html", "resolved_scenario.yaml"}));
   const std::string all = ReadFile(Out() / "metrics.json");
   EXPECT_TRUE(Contains(all, "\"controller\": \"pid\"")) << all;
   EXPECT_TRUE(Contains(all, "\"controller\": \"ct\"")) << all;

@@ -247,7 +247,7 @@ TEST(HtmlReport, WithoutPlotsSaysSo) {
   EXPECT_TRUE(Contains(page, "Figures are off (--no-plots)"));
   EXPECT_FALSE(Contains(page, "<figure"));
   o.plots = true;
-  EXPECT_TRUE(Contains(RenderHtmlReport("# T\n", o), "No figures: none was drawn"));
+  EXPECT_TRUE(Contains(RenderHtmlReport("# T\n", o), "No figures: this report draws none"));
 }
 
 TEST(HtmlReport, WriteFailureThrows) {

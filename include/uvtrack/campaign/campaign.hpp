@@ -184,9 +184,14 @@ std::string SummaryMarkdown(const Summary& s);
 std::string SummaryJson(const Summary& s);
 /// Writes out_dir/summary.md and out_dir/summary.json (each written whole, then renamed into place).
 void WriteSummaryFiles(const std::filesystem::path& out_dir, const Summary& s);
-/// The robustness matrix: out_dir/plots/robustness_<metric>.png (with its .gp script and .dat
-/// data), the mean of `metric` per controller × base scenario (rows) and grid point (columns), by
-/// gnuplot. Returns the image. Throws uvtrack::Error when no group has the metric or gnuplot fails.
+/// out_dir/report.html (docs/reports.md): summary.md rendered, the failure-rate cells coloured
+/// (0: pass, else fail), the SVG figures of out_dir/plots inlined (`plots` false: the page says
+/// they are off), relative links to the database, the summaries and the kept logs. Written whole,
+/// then renamed into place.
+void WriteHtmlReport(const std::filesystem::path& out_dir, const Summary& s, bool plots);
+/// The robustness matrix: out_dir/plots/robustness_<metric>.png and .svg (with its .gp script and
+/// .dat data), the mean of `metric` per controller × base scenario (rows) and grid point (columns), by
+/// gnuplot. Returns the images (PNG first). Throws uvtrack::Error when no group has the metric or gnuplot fails.
 std::vector<std::filesystem::path> WriteRobustnessPlot(const std::filesystem::path& out_dir, const Summary& s,
                                                        const std::string& metric);
 
