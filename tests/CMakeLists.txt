@@ -58,3 +58,11 @@ uvtrack_registry_compile_fail(src/environment/registry.cpp UVTRACK_ENVIRONMENT_R
 uvtrack_registry_compile_fail(src/estimation/registry.cpp UVTRACK_OBSERVER_REGISTRY_COMPILE_FAIL_PROBE
   observer_registry_compiles_without_probe
   registry_rejects_unregistered_observer "ObserverSpec alternative is not registered")
+
+# report.html of reproduce, compare and campaign rendered in headless Chromium (docs/reports.md):
+# figures inlined, verdict classes, no network request, no console message. Screenshots are kept
+# in build/tests/html_reports/screenshots/. Fails (does not skip) without Chromium: `make deps`.
+add_test(NAME browser.html_reports
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/html_reports.sh $<TARGET_FILE:uvtrack_cli> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/html_reports)
+set_tests_properties(browser.html_reports PROPERTIES TIMEOUT 300)
