@@ -483,7 +483,9 @@ std::string RenderHtmlReport(std::string_view markdown, const HtmlReportOptions&
   const fs::path& base = options.render.base_dir;
 
   std::string fig;
-  for (const auto& dir : options.figure_dirs) {
+  // Without plots a folder may still hold the figures of an earlier run (campaign-report --no-plots):
+  // they are not this command's, so not shown.
+  for (const auto& dir : options.plots ? options.figure_dirs : std::vector<std::string>{}) {
     for (const auto& rel : SvgFiles(base, dir)) {
       if (std::find(inlined.begin(), inlined.end(), rel) != inlined.end()) continue;
       inlined.push_back(rel);

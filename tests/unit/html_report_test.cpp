@@ -243,10 +243,13 @@ TEST(HtmlReport, WithoutPlotsSaysSo) {
   o.render.base_dir = t.path();
   o.figure_dirs = {"figures"};
   o.plots = false;
+  Write(t.path() / "figures" / "old.svg", kSvg);  // an earlier run's figure
   const std::string page = RenderHtmlReport("# T\n", o);
   EXPECT_TRUE(Contains(page, "Figures are off (--no-plots)"));
   EXPECT_FALSE(Contains(page, "<figure"));
   o.plots = true;
+  EXPECT_EQ(Count(RenderHtmlReport("# T\n", o), "<figure"), 1u);
+  fs::remove(t.path() / "figures" / "old.svg");
   EXPECT_TRUE(Contains(RenderHtmlReport("# T\n", o), "No figures: this report draws none"));
 }
 
