@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages uvtrack needs to build, test and plot.
+# Installs the Debian packages uvtrack needs to build, test and plot (pybind11, numpy and pytest:
+# the Python package and its tests, docs/python.md; chromium: the headless browser the report.html
+# test renders the pages in, tests/browser/html_reports.sh).
 # With --fuzz, also those of the libFuzzer harnesses (clang and libFuzzer, `make fuzz`,
 # docs/fuzzing.md); `make deps` (and so `make test` and CI) does not install them.
 # Only packages that are missing are installed; uses sudo when not root.
@@ -12,6 +14,7 @@ PACKAGES=(
   gnuplot-nox
   libsqlite3-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  chromium
 )
 FUZZ_PACKAGES=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
