@@ -1,5 +1,5 @@
-# The Python module `uvtrack` (pybind11 from Debian; docs/python.md). Built into
-# <build>/python/, importable with PYTHONPATH=<build>/python.
+# The Python package `uvtrack` (pybind11 from Debian; docs/python.md): the compiled _uvtrack and
+# uvtrack/__init__.py, built into <build>/python/uvtrack/, importable with PYTHONPATH=<build>/python.
 # The interpreter: Debian's python3, whose numpy and pytest `make deps` installs (a python3 first on
 # PATH, e.g. pyenv's, usually has neither); -DPython_EXECUTABLE=... chooses another.
 if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -20,8 +20,11 @@ endif()
 # NO_EXTRAS: no link-time optimization (its serial-LTRANS note would be a build warning) and no strip.
 pybind11_add_module(uvtrack_python NO_EXTRAS uvtrack_module.cpp)
 set_target_properties(uvtrack_python PROPERTIES
-  OUTPUT_NAME uvtrack
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  OUTPUT_NAME _uvtrack
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/uvtrack)
+# The package's pure-Python part beside the compiled module (configure_file: copied again
+# whenever it changes, as CMake re-configures on a change of its input).
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/uvtrack/__init__.py ${CMAKE_BINARY_DIR}/python/uvtrack/__init__.py COPYONLY)
 target_link_libraries(uvtrack_python PRIVATE uvtrack uvtrack_warnings)
 target_compile_definitions(uvtrack_python PRIVATE UVTRACK_VERSION="${PROJECT_VERSION}")
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "uvtrack/campaign/campaign.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/control/controller.hpp"
 #include "uvtrack/scenario/runner.hpp"
@@ -153,10 +154,10 @@ py::array_t<double> ColumnView(const std::shared_ptr<Run>& run, const std::strin
 }  // namespace
 }  // namespace uvtrack::python
 
-PYBIND11_MODULE(uvtrack, m) {
+PYBIND11_MODULE(_uvtrack, m) {
   using namespace uvtrack;
   using uvtrack::python::Run;
-  m.doc() = "uvtrack: trajectory-tracking control of underwater vehicles (docs/python.md)";
+  m.doc() = "uvtrack's compiled part; import it as `uvtrack` (python/uvtrack/__init__.py, docs/python.md)";
   m.attr("__version__") = UVTRACK_VERSION;
 
   // Bad input (a scenario error with its file, line and key) is a ValueError with that message.
@@ -233,6 +234,55 @@ PYBIND11_MODULE(uvtrack, m) {
            "Python callable f(t, eta, nu, eta_d, nu_d) -> tau driving the scenario's plant and reference in the "
            "loop of its first controller. With `seed`, the run is realized with that seed (plant perturbation, "
            "current, sensor noise); without, the scenario's own seed.");
+
+  m.def(
+      "run_campaign",
+      [](const std::string& file, const std::string& out_dir, unsigned threads, bool keep_logs,
+         const py::object& progress) {
+        const campaign::Campaign c = campaign::LoadCampaign(file);
+        const campaign::Plan plan = campaign::MakePlan(c);
+        campaign::CheckOutputFolder(c, out_dir);
+        campaign::ExecuteOptions opt;
+        opt.threads = threads;
+        opt.keep_logs = keep_logs;
+        if (!progress.is_none()) {
+          // Called by the writer thread (the calling thread, GIL released) at the start and after
+          // every stored run.
+          // An exception from the callable propagates and ends the campaign (the stored runs stay).
+          opt.progress = [progress](const campaign::Progress& p) {
+            py::gil_scoped_acquire gil;
+            py::dict d;
+            d["done"] = p.done;
+            d["total"] = p.total;
+            d["done_before"] = p.done_before;
+            d["failures"] = p.failures;
+            d["elapsed_s"] = p.elapsed_s;
+            progress(d);
+          };
+        }
+        campaign::Outcome o;
+        {
+          py::gil_scoped_release release;
+          o = campaign::Execute(c, plan, out_dir, opt);
+          if (!o.interrupted) campaign::WriteSummaryFiles(out_dir, campaign::ReadSummary(out_dir));
+        }
+        py::dict d;
+        d["total"] = o.total;
+        d["done_before"] = o.done_before;
+        d["done_now"] = o.done_now;
+        d["failures"] = o.failures;
+        d["interrupted"] = o.interrupted;
+        d["threads"] = o.threads;
+        d["database"] = campaign::DatabasePath(out_dir).string();
+        return d;
+      },
+      py::arg("file"), py::arg("out_dir"), py::arg("threads") = 0u, py::arg("keep_logs") = false,
+      py::arg("progress") = py::none(),
+      "Runs (or resumes) a campaign file into out_dir as `uvtrack campaign FILE --out DIR -q --no-plots` does: "
+      "campaign.sqlite, summary.md, summary.json. `progress`, when given, is called at the start and after every "
+      "stored run with "
+      "a dict (done, total, done_before, failures, elapsed_s). Returns the outcome as a dict; "
+      "read_campaign(out_dir) reads the runs.");
 
   py::class_<Run, std::shared_ptr<Run>>(m, "Run", "A finished run: status, log columns (numpy views), metrics.")
       .def_property_readonly("status", [](const Run& r) { return std::string(sim::ToString(r.result.status)); })

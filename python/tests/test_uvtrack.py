@@ -148,3 +148,70 @@ def test_a_python_controller_error_is_raised_by_run():
         s.run(broken)
     with pytest.raises(TypeError):
         s.run(3.5)
+
+
+def write_campaign(tmp_path, extra=""):
+    f = tmp_path / "small.yaml"
+    f.write_text(
+        "name: small\n"
+        "scenario: %s\n"
+        "vary:\n"
+        "  - path: environment.current.velocity[0]\n"
+        "    values: [0.0, 0.2]\n"
+        "seeds: 2\n%s" % (__import__("os").path.abspath(DEFAULT), extra))
+    return f
+
+
+def test_a_campaign_runs_resumes_and_reads_back_into_numpy(tmp_path):
+    f = write_campaign(tmp_path)
+    out = tmp_path / "out"
+    seen = []
+    o = uvtrack.run_campaign(str(f), str(out), threads=2, progress=lambda p: seen.append(p["done"]))
+    assert seen == list(range(0, 9))  # once at the start, then after every stored run
+    assert o["total"] == 8 and o["done_now"] == 8 and o["done_before"] == 0 and not o["interrupted"]
+    assert (out / "summary.md").is_file() and (out / "summary.json").is_file()
+    d = uvtrack.read_campaign(out)
+    assert d["campaign"]["name"] == "small" and d["campaign"]["total_runs"] == 8
+    assert d["parameters"] == ["environment.current.velocity[0]"]
+    runs = d["runs"]
+    assert list(runs["run_index"]) == list(range(8))
+    assert sorted(set(runs["controller"])) == ["computed_torque", "pid"]
+    assert all(s == "reached_end" for s in runs["status"])
+    assert d["values"].shape == (8, 1)
+    assert sorted(set(d["values"][:, 0])) == [0.0, 0.2]
+    rmse = d["metrics"]["pos_rmse"]
+    assert rmse.shape == (8,) and np.all(np.isfinite(rmse)) and d["units"]["pos_rmse"] == "m"
+    # A stored run equals the same run from the scenario API (runs are deterministic).
+    k = 0
+    s = uvtrack.Scenario.load(DEFAULT).with_values({"environment.current.velocity[0]": float(d["values"][k, 0])})
+    assert s.run(runs["controller"][k], seed=int(runs["seed"][k])).metrics["pos_rmse"] == pytest.approx(rmse[k], rel=1e-12)
+    # Started again, nothing is run twice.
+    again = uvtrack.run_campaign(str(f), str(out))
+    assert again["done_now"] == 0 and again["done_before"] == 8
+    assert len(uvtrack.read_campaign(out)["runs"]["run_index"]) == 8
+
+
+def test_an_exception_in_the_progress_callback_stops_the_campaign_and_it_resumes(tmp_path):
+    f = write_campaign(tmp_path)
+    out = tmp_path / "out"
+
+    def stop_at_three(p):
+        if p["done"] == 3:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        uvtrack.run_campaign(str(f), str(out), threads=1, progress=stop_at_three)
+    stored = len(uvtrack.read_campaign(out)["runs"]["run_index"])
+    assert 3 <= stored < 8
+    again = uvtrack.run_campaign(str(f), str(out))
+    assert again["done_before"] == stored and again["done_now"] == 8 - stored
+    assert list(uvtrack.read_campaign(out)["runs"]["run_index"]) == list(range(8))
+
+
+def test_campaign_errors_are_located(tmp_path):
+    f = write_campaign(tmp_path, "no_such_key: 1\n")
+    with pytest.raises(uvtrack.Error, match="no_such_key"):
+        uvtrack.run_campaign(str(f), str(tmp_path / "out"))
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(uvtrack.Error, match="no campaign database"):
+        uvtrack.read_campaign(tmp_path / "nothing")
