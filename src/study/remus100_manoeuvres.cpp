@@ -139,8 +139,8 @@ Derivatives HullDerivatives(const model::VehicleParams& p, double U) {
   Derivatives d;
   d.Yv = H(1, 1), d.Yr = H(1, 5), d.Nv = H(5, 1), d.Nr = H(5, 5);
   d.Zw = H(2, 2), d.Zq = H(2, 4), d.Mw = H(4, 2), d.Mq = H(4, 4);
-  // M [v r]' = (H - dC_RB(nu)nu/dnu) [v r]' in the sway-yaw block (roll decoupled at straight flight
-  // only for z_g = 0; the block is the classic directional-stability test, Fossen 2021 section 7.1).
+  // M [v r]' = (H - dC_RB(nu)nu/dnu) [v r]' in the sway-yaw block: the classic directional-stability
+  // test (Fossen 2021 section 7.1), which neglects the sway-roll coupling through z_g.
   const Matrix6 M = model::RigidBodyMassMatrix(p) + p.M_A;
   const Matrix6 A = H - model::CoriolisForceJacobian(model::RigidBodyMassMatrix(p), nu);
   Eigen::Matrix2d Ms, As;
@@ -477,7 +477,7 @@ StudyContent RunRemus100Manoeuvres(const StudyContext& ctx) {
   {
     // The full-propulsion point closes the curve at n_max.
     output::TextTable ct({"surge command, N", "steady rpm", "steady speed, m/s", "balance root, m/s",
-                          "speed per 1000 rpm, m/s", "advance ratio J = w U / (n D)"});
+                          "speed per 1000 rpm, m/s", "advance ratio J = (1 - w) U / (n D)"});
     std::vector<CurvePoint> all = curve;
     CurvePoint full;
     full.surge = std::nan("");
