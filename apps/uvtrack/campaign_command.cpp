@@ -81,18 +81,27 @@ class ProgressPrinter {
   Clock::time_point last_ = Clock::now();
 };
 
-/// The robustness matrix of the first report metric; a missing gnuplot or a failed figure is a
-/// warning (the database and the summaries are the results).
+/// The robustness matrix and the distribution plot of the first report metric; a missing gnuplot
+/// or a failed figure is a warning (the database and the summaries are the results).
 void MaybePlot(const std::string& out_dir, const campaign::Summary& s, bool plots) {
   if (!plots || s.report_metrics.empty()) return;
   if (!output::GnuplotAvailable()) {
-    std::cerr << "warning: gnuplot (with pngcairo) not found: no robustness plot\n";
+    std::cerr << "warning: gnuplot (with pngcairo) not found: no robustness or distribution plot\n";
     return;
   }
   try {
     campaign::WriteRobustnessPlot(out_dir, s, s.report_metrics.front());
+  } catch (const WriteError&) {
+    throw;  // a full disk is never a warning (docs/outputs.md, "Output integrity")
   } catch (const Error& e) {
     std::cerr << "warning: no robustness plot: " << e.what() << "\n";
+  }
+  try {
+    campaign::WriteDistributionPlot(out_dir, s, s.report_metrics.front());
+  } catch (const WriteError&) {
+    throw;  // a full disk is never a warning (docs/outputs.md, "Output integrity")
+  } catch (const Error& e) {
+    std::cerr << "warning: no distribution plot: " << e.what() << "\n";
   }
 }
 

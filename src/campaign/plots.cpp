@@ -1,5 +1,6 @@
-// The robustness matrix of a campaign (campaign.hpp, docs/campaigns.md "Summaries"): a gnuplot
-// heat map of one metric's mean, rows controller × base scenario (vehicle), columns grid points.
+// The figures of a campaign (campaign.hpp, docs/campaigns.md "Summaries"), by gnuplot: the
+// robustness matrix (a heat map of one metric's mean, rows controller × base scenario (vehicle),
+// columns grid points) and the distribution plot (a box plot of one metric per group).
 #include <stdio.h>  // popen, pclose (POSIX)
 #include <sys/wait.h>
 
@@ -34,6 +35,26 @@ std::string GpString(const std::string& s) {
     q += ch;
   }
   return q + "\"";
+}
+
+/// Runs gnuplot on dir/base.gp; the figure is dir/base.png and dir/base.svg (both non-empty).
+std::vector<fs::path> RunGnuplot(const fs::path& dir, const std::string& base) {
+  const std::string cmd = "cd " + ShellQuote(dir.string()) + " && gnuplot " + ShellQuote(base + ".gp") + " 2>&1";
+  std::fflush(nullptr);
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw Error("cannot run gnuplot: " + std::string(std::strerror(errno)));
+  std::string output;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
+  const int st = pclose(p);
+  const fs::path png = dir / (base + ".png"), svg = dir / (base + ".svg");
+  std::error_code ec, ec_svg;
+  if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0 || fs::file_size(png, ec) == 0 || ec ||
+      fs::file_size(svg, ec_svg) == 0 || ec_svg) {
+    throw Error("gnuplot failed on " + (dir / (base + ".gp")).string() + ": " + (output.empty() ? "no output" : output));
+  }
+  return {png, svg};
 }
 
 }  // namespace
@@ -119,23 +140,72 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
   gp << "set terminal svg size " << width << "," << height << " noenhanced font 'Sans,10' background '#ffffff'\n";
   gp << "set output " << GpString(base + ".svg") << "\nreplot\nunset output\n";
   output::WriteTextFile(dir / (base + ".gp"), gp.str());
+  return RunGnuplot(dir, base);
+}
 
-  const std::string cmd = "cd " + ShellQuote(dir.string()) + " && gnuplot " + ShellQuote(base + ".gp") + " 2>&1";
-  std::fflush(nullptr);
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw Error("cannot run gnuplot: " + std::string(std::strerror(errno)));
-  std::string output;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
-  const int st = pclose(p);
-  const fs::path png = dir / (base + ".png"), svg = dir / (base + ".svg");
-  std::error_code ec, ec_svg;
-  if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0 || fs::file_size(png, ec) == 0 || ec ||
-      fs::file_size(svg, ec_svg) == 0 || ec_svg) {
-    throw Error("gnuplot failed on " + (dir / (base + ".gp")).string() + ": " + (output.empty() ? "no output" : output));
+std::vector<fs::path> WriteDistributionPlot(const fs::path& out_dir, const Summary& s, const std::string& metric) {
+  // One box per group, in group order (scenario, controller, grid point as stored).
+  struct Box {
+    std::string label;
+    const std::vector<double>* values;
+  };
+  std::vector<Box> boxes;
+  std::string unit;
+  std::size_t longest = 0;
+  for (const auto& g : s.groups) {
+    for (const auto& m : g.metrics) {
+      if (m.name != metric || m.values.empty()) continue;
+      std::string label = g.controller + " / " + g.vehicle;
+      for (const auto& [path, v] : g.grid_values) {
+        const std::string shown = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+        label += ", " + shown + " = " + FormatNumber(v, 4);
+      }
+      label += " (n = " + std::to_string(m.values.size()) + ")";
+      longest = std::max(longest, label.size());
+      boxes.push_back({label, &m.values});
+      unit = m.unit;
+    }
   }
-  return {png, svg};
+  if (boxes.empty()) throw Error("distribution plot: no stored run has a value of the metric " + metric);
+
+  const fs::path dir = out_dir / "plots";
+  fs::create_directories(dir);
+  const std::string base = "distribution_" + metric;
+  std::ostringstream data;  // one gnuplot data block (index b) per box: one value per line, per run
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    if (b > 0) data << "\n\n";
+    data << "# " << boxes[b].label << "\n";
+    for (const double v : *boxes[b].values) data << FormatNumber(v, 17) << "\n";
+  }
+  output::WriteTextFile(dir / (base + ".dat"), data.str());
+
+  const std::size_t nb = boxes.size();
+  const int width = static_cast<int>(std::min<std::size_t>(2400, 360 + 70 * nb));
+  const int height = static_cast<int>(std::min<std::size_t>(1600, 380 + 7 * longest));
+  std::ostringstream gp;
+  gp << "# " << s.name << ": distribution of " << metric << " per controller x scenario x grid point\n";
+  gp << "# written by uvtrack campaign / campaign-report (src/campaign/plots.cpp)\n";
+  gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font 'Sans,10'\n";
+  gp << "set output " << GpString(base + ".png") << "\n";
+  gp << "set title " << GpString(s.name + ": " + metric + (unit.empty() ? "" : " (" + unit + ")") +
+                                 " per group; box: quartiles, line: median, whiskers: 1.5 IQR") << "\n";
+  gp << "unset key\nset grid ytics\n";
+  gp << "set style boxplot outliers pointtype 7 range 1.5 labels off\n";
+  gp << "set style fill solid 0.35 border -1\nset boxwidth 0.5\nset pointsize 0.5\n";
+  gp << "set xrange [-0.6:" << nb - 0.4 << "]\n";
+  // Vertical labels (reading downwards from the tic): a long label costs height, not width.
+  gp << "set xtics rotate by -90 (";
+  for (std::size_t b = 0; b < nb; ++b) gp << (b ? ", " : "") << GpString(boxes[b].label) << " " << b;
+  gp << ")\nset bmargin " << 2 + longest / 2 << "\nset rmargin 4\nset lmargin 12\n";
+  gp << "set ylabel " << GpString(metric + (unit.empty() ? "" : ", " + unit)) << "\n";
+  // One box per data block, at x = its index (the labels are the xtics above).
+  gp << "plot for [b=0:" << nb - 1 << "] " << GpString(base + ".dat")
+     << " index b using (b):1:(0.5) with boxplot lc rgb '#3060a0'\n";
+  gp << "unset output\n";
+  gp << "set terminal svg size " << width << "," << height << " noenhanced font 'Sans,10' background '#ffffff'\n";
+  gp << "set output " << GpString(base + ".svg") << "\nreplot\nunset output\n";
+  output::WriteTextFile(dir / (base + ".gp"), gp.str());
+  return RunGnuplot(dir, base);
 }
 
 }  // namespace uvtrack::campaign

@@ -29,6 +29,7 @@ MetricStats Stats(const std::string& name, const std::string& unit, const std::v
   s.name = name;
   s.unit = unit;
   s.n = v.size();
+  s.values = v;
   s.mean = s.std = s.median = s.p5 = s.p95 = kNaN;
   if (v.empty()) return s;
   double sum = 0.0;

@@ -9,6 +9,8 @@
 //  - Ctrl-C (SIGINT) stops with exit 130 and a consistent database, and the command resumes;
 //  - progress: plain lines on a non-terminal stderr, nothing with -q.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sqlite3.h>
 #include <signal.h>
 #include <spawn.h>
@@ -17,6 +19,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <sstream>
 #include <stdexcept>
 #include <cstdlib>
 #include <string>
@@ -152,6 +155,21 @@ TEST(CampaignCliTest, RunsWritesSummariesAndReportReRendersThem) {
   if (output::GnuplotAvailable()) {
     EXPECT_GT(fs::file_size(out / "plots" / "robustness_pos_rmse.png"), 1000u);
     EXPECT_TRUE(Contains(ReadFile(out / "plots" / "robustness_pos_rmse.gp"), "kp[0] = 30"));
+    // The distribution plot: one data block per group (a label line, then one value per run).
+    const std::string dat = ReadFile(out / "plots" / "distribution_pos_rmse.dat");
+    std::size_t values = 0, blocks = 0;
+    std::istringstream lines(dat);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("# ", 0) == 0) {
+        ++blocks;
+      } else if (!line.empty()) {
+        ++values;
+      }
+    }
+    EXPECT_EQ(values, 16u) << dat;
+    EXPECT_GE(blocks, 2u) << dat;
+    EXPECT_GT(fs::file_size(out / "plots" / "distribution_pos_rmse.svg"), 1000u);
+    EXPECT_TRUE(Contains(ReadFile(out / "plots" / "distribution_pos_rmse.gp"), "kp[0] = 30 (n = "));
   }
   // Re-rendered from the database alone (the campaign and scenario files gone).
   fs::remove(out / "summary.md");

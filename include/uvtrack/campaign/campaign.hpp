@@ -151,6 +151,7 @@ struct MetricStats {
   std::string unit;
   std::size_t n = 0;  ///< runs with a value (complete runs whose metric is defined)
   double mean = 0.0, std = 0.0, median = 0.0, p5 = 0.0, p95 = 0.0;  ///< NaN when n == 0 (std: n < 2)
+  std::vector<double> values;  ///< the n defined values, in run-index order (distribution plots)
 };
 
 /// One group: controller × base scenario (vehicle) × grid point; samples and seeds are pooled.
@@ -194,5 +195,12 @@ void WriteHtmlReport(const std::filesystem::path& out_dir, const Summary& s, boo
 /// gnuplot. Returns the images (PNG first). Throws uvtrack::Error when no group has the metric or gnuplot fails.
 std::vector<std::filesystem::path> WriteRobustnessPlot(const std::filesystem::path& out_dir, const Summary& s,
                                                        const std::string& metric);
+/// The distribution of `metric` per group: out_dir/plots/distribution_<metric>.png and .svg (with
+/// .gp and .dat), one gnuplot box plot per controller × base scenario × grid point over its runs
+/// (samples and seeds pooled): box = quartiles, line = median, whiskers to the furthest value within
+/// 1.5 IQR, points beyond them drawn; the group's run count under its label. Returns the images (PNG
+/// first). Throws uvtrack::Error when no group has a value of the metric or gnuplot fails.
+std::vector<std::filesystem::path> WriteDistributionPlot(const std::filesystem::path& out_dir, const Summary& s,
+                                                         const std::string& metric);
 
 }  // namespace uvtrack::campaign
