@@ -215,3 +215,26 @@ def test_campaign_errors_are_located(tmp_path):
     assert not (tmp_path / "out").exists()
     with pytest.raises(uvtrack.Error, match="no campaign database"):
         uvtrack.read_campaign(tmp_path / "nothing")
+
+
+def test_runs_from_several_python_threads_equal_the_serial_runs():
+    # run() releases the GIL: runs of one (immutable) scenario in parallel threads give the same
+    # logs as one after the other.
+    import threading
+
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    keys = [(c, k) for c in (0, 1) for k in (1, 2, 3)]
+    serial = {key: s.run(key[0], seed=key[1]).column("x").copy() for key in keys}
+    for _ in range(5):
+        out = {}
+
+        def work(key):
+            out[key] = s.run(key[0], seed=key[1]).column("x")
+
+        threads = [threading.Thread(target=work, args=(key,)) for key in keys]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for key in keys:
+            assert np.array_equal(out[key], serial[key]), key
