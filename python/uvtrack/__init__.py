@@ -32,8 +32,8 @@ def read_campaign(out_dir):
       metrics     dict: metric name -> float64 array over the runs (NaN where a run has none)
       units       dict: metric name -> unit
 
-    Raises uvtrack.Error when out_dir has no campaign database. The database is opened read-only,
-    so a campaign still running (WAL) can be read while it goes.
+    Raises uvtrack.Error when out_dir has no campaign database. The database is opened read-only
+    (nothing is written to it).
     """
     path = os.path.join(os.fspath(out_dir), "campaign.sqlite")
     if not os.path.isfile(path):
