@@ -5,6 +5,7 @@ option(UVTRACK_BUILD_TESTS "Build the test suite" ON)
 option(UVTRACK_BUILD_EXAMPLES "Build the examples" ON)
 option(UVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
 option(UVTRACK_WITH_PYTHON "Build the Python module when pybind11 is found (docs/python.md)" ON)
+option(UVTRACK_WITH_MPI "Distribute campaigns over MPI processes when an MPI library is found (docs/campaigns.md)" ON)
 option(UVTRACK_BUILD_FUZZERS "Build the libFuzzer harnesses in fuzz/ (clang only, docs/fuzzing.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -23,6 +24,19 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(UVTRACK_IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # Campaign results (campaign/, docs/campaigns.md): Debian's libsqlite3, the C API, private.
 find_package(SQLite3 REQUIRED)
+# Distributed campaigns (`mpirun -np N uvtrack campaign`): Open MPI from Debian, its C API through
+# CMake's MPI_CXX target, used by the command-line tool only (apps/uvtrack/mpi_campaign.cpp); the
+# library stays free of MPI.
+set(UVTRACK_MPI OFF)
+if(UVTRACK_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(UVTRACK_MPI ON)
+  else()
+    message(STATUS "uvtrack: no MPI library found (libopenmpi-dev): `uvtrack campaign` runs on one machine only")
+  endif()
+endif()
 
 # Warnings travel through an INTERFACE target, not global flags.
 add_library(uvtrack_warnings INTERFACE)

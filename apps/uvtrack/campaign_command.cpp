@@ -117,18 +117,28 @@ int Interrupted(const campaign::Outcome* o, const std::string& out_dir) {
 
 }  // namespace
 
-int RunCampaignCommand(const CampaignCommand& cmd, bool quiet) {
-  const campaign::Campaign c = campaign::LoadCampaign(cmd.campaign_file);
+void PrintCampaignWarnings(const campaign::Campaign& c) {
   for (const auto& b : c.scenarios) {
     for (const auto& w : b.scenario->warnings()) std::cerr << "warning: " << w << "\n";
   }
+}
+
+int RunCampaignCommand(const CampaignCommand& cmd, bool quiet) {
+  const campaign::Campaign c = campaign::LoadCampaign(cmd.campaign_file);
+  PrintCampaignWarnings(c);
   const campaign::Plan plan = campaign::MakePlan(c);
   campaign::CheckOutputFolder(c, cmd.out_dir);
+  return ExecuteCampaign(c, plan, cmd, quiet, nullptr);
+}
+
+int ExecuteCampaign(const campaign::Campaign& c, const campaign::Plan& plan, const CampaignCommand& cmd, bool quiet,
+                    campaign::RemoteWorkers* remote, unsigned default_threads) {
   if (CancelRequested()) return Interrupted(nullptr, cmd.out_dir);
 
   campaign::ExecuteOptions opt;
-  opt.threads = cmd.threads;
+  opt.threads = cmd.threads > 0 ? cmd.threads : default_threads;
   opt.keep_logs = cmd.keep_logs;
+  opt.remote = remote;
   ProgressPrinter printer;
   if (!quiet) {
     std::cerr << "campaign " << c.name << ": " << plan.runs.size() << " runs (" << c.scenarios.size() << " scenario(s), "
@@ -138,6 +148,10 @@ int RunCampaignCommand(const CampaignCommand& cmd, bool quiet) {
   const campaign::Outcome o = campaign::Execute(c, plan, cmd.out_dir, opt);
   printer.Finish();
   if (o.interrupted) return Interrupted(&o, cmd.out_dir);
+  if (remote != nullptr && !quiet) {
+    std::cerr << "  " << o.done_now - o.done_remote << " run(s) simulated by this process's " << o.threads
+              << " thread(s), " << o.done_remote << " by the other processes\n";
+  }
   if (cmd.keep_worst > 0) {
     try {
       campaign::KeepWorst(c, plan, cmd.out_dir, cmd.keep_worst, cmd.worst_metric);

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include "uvtrack/campaign/campaign.hpp"
+
 namespace uvtrack::cli {
 
 struct CampaignCommand {
@@ -22,6 +24,15 @@ struct CampaignCommand {
 /// Returns 0 when every run is stored (diverged runs are results), 128 + signal when interrupted
 /// (the database keeps the runs stored so far; the same command resumes).
 int RunCampaignCommand(const CampaignCommand& c, bool quiet);
+
+/// The base scenarios' warnings, on stderr.
+void PrintCampaignWarnings(const campaign::Campaign& c);
+
+/// The part of RunCampaignCommand after the campaign is loaded, planned and its folder checked:
+/// executes it (with `remote` workers besides this process's threads when not null; --threads
+/// unset means `default_threads`, 0 = all cores), then writes and prints the summaries.
+int ExecuteCampaign(const campaign::Campaign& c, const campaign::Plan& plan, const CampaignCommand& cmd, bool quiet,
+                    campaign::RemoteWorkers* remote, unsigned default_threads = 0);
 
 /// Re-renders DIR/summary.{md,json} (and the robustness plot) from DIR/campaign.sqlite alone and
 /// prints the summary.

@@ -16,6 +16,7 @@
 
 #include "campaign_command.hpp"
 #include "cli_common.hpp"
+#include "mpi_campaign.hpp"
 #include "tune_command.hpp"
 #include "uvtrack/actuation/actuation.hpp"
 #include "uvtrack/common/cancel.hpp"
@@ -373,7 +374,8 @@ int main(int argc, char** argv) {
   campaign->add_option("campaign", cc.campaign_file, "campaign YAML file (docs/campaigns.md)")->required()->check(CLI::ExistingFile);
   campaign->add_option("--out", cc.out_dir, "output folder: campaign.sqlite, summary.md, summary.json (resumed when it exists)")
       ->required();
-  campaign->add_option("--threads", cc.threads, "worker threads (default: all cores)");
+  campaign->add_option("--threads", cc.threads,
+                       "worker threads (default: all cores; under mpirun, rank 0's threads, default 1)");
   campaign->add_flag("--keep-logs", cc.keep_logs, "write every run's log to DIR/logs/run_<index>.csv");
   campaign->add_option("--keep-worst", cc.keep_worst, "write the logs of the N worst runs to DIR/worst/ (re-simulated)");
   campaign->add_option("--worst-metric", cc.worst_metric, "metric ranking the worst runs (default pos_rmse; failed runs first)");
@@ -421,6 +423,8 @@ int main(int argc, char** argv) {
     if (*reproduce) return Reproduce(study_name, out_dir, list_studies, no_plots, quiet, fail_on_check);
     if (*campaign) {
       cc.plots = !campaign_no_plots;
+      // Started by mpirun (or another MPI launcher): one process of a distributed campaign.
+      if (uvtrack::cli::MpiLaunch().size > 0) return uvtrack::cli::RunCampaignCommandMpi(cc, quiet);
       return uvtrack::cli::RunCampaignCommand(cc, quiet);
     }
     if (*campaign_report) return uvtrack::cli::RunCampaignReportCommand(report_dir, !campaign_no_plots);

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <cstring>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -30,55 +31,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::int64_t kCampaignId = 1;  // one campaign per database
-
-/// What a worker hands to the writer.
-struct RunRecord {
-  std::size_t index = 0;
-  std::string status;
-  std::string reason;
-  std::string controller_type;
-  double t_end = 0.0;
-  std::size_t steps = 0;
-  double wall_s = 0.0;
-  metrics::MetricSet metrics;
-};
-
-/// Simulates one run; nullopt when it was cut short by a cancellation request (not a result).
-std::optional<RunRecord> Simulate(const Plan& plan, const RunKey& key, sim::RunResult* result, const fs::path& log_dir) {
-  RunRecord rec;
-  rec.index = key.index;
-  const Point& pt = plan.points[key.point];
-  const auto t0 = Clock::now();
-  try {
-    const scenario::RunSetup setup = pt.built->Realize(key.controller, key.seed);
-    rec.controller_type = setup.controller_type;
-    setup.simulator->RunInto(setup.initial_state, setup.seed, result);
-    if (result->status == sim::RunStatus::kStopped && CancelRequested()) return std::nullopt;
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    scenario::RunSummary sum = scenario::Summarize(*pt.built, setup, *result, wall);
-    rec.status = std::string(sim::ToString(sum.status));
-    rec.reason = sum.reason;
-    rec.t_end = sum.t_end;
-    rec.steps = sum.steps;
-    rec.metrics = std::move(sum.metrics);
-    if (!log_dir.empty()) {
-      // Written whole under a temporary name, then renamed: a log present is complete.
-      const fs::path final_path = log_dir / ("run_" + std::to_string(key.index) + ".csv");
-      const fs::path tmp = log_dir / ("run_" + std::to_string(key.index) + ".csv.tmp");
-      output::WriteLogCsv(result->log, tmp);
-      fs::rename(tmp, final_path);
-    }
-  } catch (const WriteError&) {
-    throw;
-  } catch (const std::exception& e) {
-    if (CancelRequested()) return std::nullopt;
-    rec.status = "error";
-    rec.reason = e.what();
-    rec.metrics = {};
-  }
-  rec.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return rec;
-}
 
 /// The runs already stored.
 std::set<std::size_t> StoredRuns(db::Database* d, std::size_t* failures) {
@@ -195,6 +147,150 @@ class RunWriter {
 
 }  // namespace
 
+std::optional<RunRecord> SimulateRun(const Plan& plan, std::size_t run_index, sim::RunResult* result, const fs::path& log_dir) {
+  const RunKey& key = plan.runs.at(run_index);
+  RunRecord rec;
+  rec.index = key.index;
+  const Point& pt = plan.points[key.point];
+  const auto t0 = Clock::now();
+  try {
+    const scenario::RunSetup setup = pt.built->Realize(key.controller, key.seed);
+    rec.controller_type = setup.controller_type;
+    setup.simulator->RunInto(setup.initial_state, setup.seed, result);
+    if (result->status == sim::RunStatus::kStopped && CancelRequested()) return std::nullopt;
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    scenario::RunSummary sum = scenario::Summarize(*pt.built, setup, *result, wall);
+    rec.status = std::string(sim::ToString(sum.status));
+    rec.reason = sum.reason;
+    rec.t_end = sum.t_end;
+    rec.steps = sum.steps;
+    rec.metrics = std::move(sum.metrics);
+    if (!log_dir.empty()) {
+      // Written whole under a temporary name, then renamed: a log present is complete.
+      const fs::path final_path = log_dir / ("run_" + std::to_string(key.index) + ".csv");
+      const fs::path tmp = log_dir / ("run_" + std::to_string(key.index) + ".csv.tmp");
+      output::WriteLogCsv(result->log, tmp);
+      std::error_code ec;
+      fs::rename(tmp, final_path, ec);
+      if (ec) throw WriteError("cannot rename " + tmp.string() + " to " + final_path.string() + ": " + ec.message());
+    }
+  } catch (const WriteError&) {
+    throw;
+  } catch (const std::exception& e) {
+    if (CancelRequested()) return std::nullopt;
+    rec.status = "error";
+    rec.reason = e.what();
+    rec.metrics = {};
+  }
+  rec.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return rec;
+}
+
+namespace {
+
+// The wire format of a record: fixed-width little-endian-as-in-memory fields (the same build on
+// every process), strings as a 64-bit length and the bytes.
+class Encoder {
+ public:
+  void U64(std::uint64_t v) { Raw(&v, sizeof v); }
+  void F64(double v) { Raw(&v, sizeof v); }
+  void Str(const std::string& v) {
+    U64(v.size());
+    out_.append(v);
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  void Raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
+  std::string out_;
+};
+
+class Decoder {
+ public:
+  explicit Decoder(std::string_view in) : in_(in) {}
+  std::uint64_t U64() {
+    std::uint64_t v = 0;
+    Raw(&v, sizeof v);
+    return v;
+  }
+  double F64() {
+    double v = 0.0;
+    Raw(&v, sizeof v);
+    return v;
+  }
+  std::string Str() {
+    const std::uint64_t n = U64();
+    if (n > in_.size() - pos_) throw Error("run record: a string runs past the end of the record (truncated message?)");
+    std::string v(in_.substr(pos_, n));
+    pos_ += n;
+    return v;
+  }
+  bool AtEnd() const { return pos_ == in_.size(); }
+
+ private:
+  void Raw(void* p, std::size_t n) {
+    if (n > in_.size() - pos_) throw Error("run record: truncated after " + std::to_string(pos_) + " bytes");
+    std::memcpy(p, in_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::string_view in_;
+  std::size_t pos_ = 0;
+};
+
+constexpr std::uint64_t kRecordMagic = 0x75767472'65633031ULL;  // "uvtrec01"
+
+}  // namespace
+
+std::string EncodeRunRecord(const RunRecord& r) {
+  Encoder e;
+  e.U64(kRecordMagic);
+  e.U64(r.index);
+  e.Str(r.status);
+  e.Str(r.reason);
+  e.Str(r.controller_type);
+  e.F64(r.t_end);
+  e.U64(r.steps);
+  e.F64(r.wall_s);
+  e.U64(r.metrics.size());
+  for (const auto& m : r.metrics) {
+    e.Str(m.name);
+    e.F64(m.value);
+    e.Str(m.unit);
+    e.Str(m.description);
+    e.U64(m.deterministic ? 1 : 0);
+  }
+  return e.Take();
+}
+
+RunRecord DecodeRunRecord(std::string_view bytes) {
+  Decoder d(bytes);
+  if (d.U64() != kRecordMagic) throw Error("run record: not a record of this uvtrack build (bad header)");
+  RunRecord r;
+  r.index = static_cast<std::size_t>(d.U64());
+  r.status = d.Str();
+  r.reason = d.Str();
+  r.controller_type = d.Str();
+  r.t_end = d.F64();
+  r.steps = static_cast<std::size_t>(d.U64());
+  r.wall_s = d.F64();
+  const std::uint64_t n = d.U64();
+  if (n > bytes.size()) throw Error("run record: metric count " + std::to_string(n) + " exceeds the record's size");
+  r.metrics.metrics.reserve(static_cast<std::size_t>(n));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    metrics::Metric m;
+    m.name = d.Str();
+    m.value = d.F64();
+    m.unit = d.Str();
+    m.description = d.Str();
+    const std::uint64_t det = d.U64();
+    if (det > 1) throw Error("run record: malformed metric flag");
+    m.deterministic = det == 1;
+    r.metrics.metrics.push_back(std::move(m));
+  }
+  if (!d.AtEnd()) throw Error("run record: " + std::string("trailing bytes after the last metric"));
+  return r;
+}
+
 fs::path DatabasePath(const fs::path& out_dir) { return out_dir / "campaign.sqlite"; }
 
 void CheckOutputFolder(const Campaign& c, const fs::path& out_dir) {
@@ -252,7 +348,8 @@ Outcome Execute(const Campaign& c, const Plan& plan, const fs::path& out_dir, co
     }
   }
 
-  // Workers -> writer queue.
+  // Workers -> writer queue. Local threads and remote workers draw from the same counter, so
+  // the pending runs form one dynamic queue whoever simulates them.
   std::mutex mu;
   std::condition_variable cv;
   std::deque<RunRecord> queue;
@@ -260,13 +357,14 @@ Outcome Execute(const Campaign& c, const Plan& plan, const fs::path& out_dir, co
   std::atomic<bool> stop{false};
   unsigned running = 0;
   std::exception_ptr worker_error;
+  RemoteWorkers* const remote = options.remote;
   const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(out.threads, std::max<std::size_t>(1, pending.size())));
   auto work = [&] {
     sim::RunResult result;  // its log's memory is reused run after run (Simulator::RunInto)
     try {
       for (std::size_t k = next++; k < pending.size(); k = next++) {
         if (stop || CancelRequested()) break;
-        std::optional<RunRecord> rec = Simulate(plan, plan.runs[pending[k]], &result, log_dir);
+        std::optional<RunRecord> rec = SimulateRun(plan, pending[k], &result, log_dir);
         if (!rec) break;
         std::lock_guard<std::mutex> lock(mu);
         queue.push_back(std::move(*rec));
@@ -286,6 +384,17 @@ Outcome Execute(const Campaign& c, const Plan& plan, const fs::path& out_dir, co
   running = started;  // before any worker runs (they decrement it under the lock)
   for (unsigned w = 0; w < started; ++w) pool.emplace_back(work);
 
+  // What the remote workers were given and have not returned: a record is stored only for a run
+  // handed out and not yet stored, so a duplicate or stray message cannot make a second row.
+  std::set<std::size_t> remote_out;
+  const auto next_for_remote = [&]() -> std::optional<std::size_t> {
+    if (stop || CancelRequested()) return std::nullopt;
+    const std::size_t k = next++;
+    if (k >= pending.size()) return std::nullopt;
+    remote_out.insert(pending[k]);
+    return pending[k];
+  };
+
   const auto t0 = Clock::now();
   Progress prog;
   prog.total = out.total;
@@ -293,28 +402,65 @@ Outcome Execute(const Campaign& c, const Plan& plan, const fs::path& out_dir, co
   prog.done_before = done.size();
   prog.failures = failures;
   std::exception_ptr writer_error;
+  std::optional<RunWriter> writer;
   try {
-    RunWriter writer(&d, session);
+    writer.emplace(&d, session);
     if (options.progress) options.progress(prog);
-    for (;;) {
-      RunRecord rec;
-      {
-        std::unique_lock<std::mutex> lock(mu);
-        cv.wait(lock, [&] { return !queue.empty() || running == 0; });
-        if (queue.empty()) break;
-        rec = std::move(queue.front());
-        queue.pop_front();
+  } catch (...) {
+    writer_error = std::current_exception();
+    stop = true;
+  }
+  // After an error the loop goes on, storing nothing, until every worker has stopped: the local
+  // threads are joined and the remote ones are told there is no more work.
+  const auto store = [&](RunRecord&& rec, bool from_remote) {
+    if (writer_error) return;
+    try {
+      if (from_remote && remote_out.erase(rec.index) == 0) {
+        throw Error("a remote worker returned run " + std::to_string(rec.index) + ", which it was not given");
       }
-      writer.Store(plan, rec);
+      writer->Store(plan, rec);
       ++out.done_now;
+      if (from_remote) ++out.done_remote;
       ++prog.done;
       if (rec.status != "reached_end") ++prog.failures;
       prog.elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
       if (options.progress) options.progress(prog);
+    } catch (...) {
+      writer_error = std::current_exception();
+      stop = true;
     }
-  } catch (...) {
-    writer_error = std::current_exception();
-    stop = true;
+  };
+  const auto store_remote = [&](RunRecord&& rec) { store(std::move(rec), true); };
+  for (;;) {
+    bool polled = false;
+    if (remote != nullptr) {
+      try {
+        polled = remote->Poll(next_for_remote, store_remote);
+      } catch (...) {
+        // A remote worker's failure: no more work is handed out; the others are still drained.
+        polled = true;
+        std::lock_guard<std::mutex> lock(mu);
+        if (!worker_error) worker_error = std::current_exception();
+        stop = true;
+      }
+    }
+    std::optional<RunRecord> rec;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      const auto ready = [&] { return !queue.empty() || running == 0; };
+      if (remote == nullptr) {
+        cv.wait(lock, ready);
+      } else if (!polled) {
+        cv.wait_for(lock, std::chrono::microseconds(500), ready);
+      }
+      if (!queue.empty()) {
+        rec = std::move(queue.front());
+        queue.pop_front();
+      } else if (running == 0 && (remote == nullptr || remote->Finished())) {
+        break;
+      }
+    }
+    if (rec) store(std::move(*rec), false);
   }
   for (auto& t : pool) t.join();
   out.failures = prog.failures;

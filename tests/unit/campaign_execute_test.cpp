@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -143,6 +145,157 @@ TEST(CampaignExecuteTest, SameNumbersWhateverTheThreadCount) {
           << x.name;
     }
   }
+}
+
+/// Remote workers in this process, answering as the MPI transport does: each of `n` workers says
+/// hello, then simulates the run it is given (through SimulateRun and the wire format) and asks
+/// again, until it is told there is no more work. Polls handle one message per worker.
+class InProcessWorkers final : public campaign::RemoteWorkers {
+ public:
+  InProcessWorkers(const campaign::Plan& plan, int n) : plan_(plan), jobs_(static_cast<std::size_t>(n)) {}
+
+  bool Poll(const std::function<std::optional<std::size_t>()>& next,
+            const std::function<void(campaign::RunRecord&&)>& store) override {
+    bool any = false;
+    for (auto& w : jobs_) {
+      if (w.stopped) continue;
+      any = true;
+      if (w.job) {
+        sim::RunResult scratch;
+        const auto rec = campaign::SimulateRun(plan_, *w.job, &scratch, {});
+        if (!rec) throw Error("cancelled");
+        ++simulated;
+        store(campaign::DecodeRunRecord(campaign::EncodeRunRecord(*rec)));
+        if (duplicate_once && simulated == 2) store(campaign::DecodeRunRecord(campaign::EncodeRunRecord(*rec)));
+        if (fail_after > 0 && simulated == fail_after) {
+          w.job.reset();
+          w.stopped = true;  // told "no more work" by the transport itself, as MpiRemoteWorkers does
+          throw Error("worker failed");
+        }
+      }
+      w.job = next();
+      if (!w.job) w.stopped = true;
+    }
+    return any;
+  }
+  bool Finished() const override {
+    return std::all_of(jobs_.begin(), jobs_.end(), [](const Worker& w) { return w.stopped; });
+  }
+
+  std::size_t simulated = 0;
+  bool duplicate_once = false;   ///< return the second run twice
+  std::size_t fail_after = 0;    ///< throw from Poll after this many runs (0: never)
+
+ private:
+  struct Worker {
+    std::optional<std::size_t> job;
+    bool stopped = false;
+  };
+  const campaign::Plan& plan_;
+  std::vector<Worker> jobs_;
+};
+
+TEST(CampaignExecuteTest, RemoteWorkersShareTheQueueAndStoreTheSameRows) {
+  CampaignDir s;
+  campaign::ExecuteOptions local;
+  local.threads = 2;
+  campaign::Execute(s.c, s.plan, s.dir / "local", local);
+
+  InProcessWorkers remote(s.plan, 2);
+  campaign::ExecuteOptions mixed;
+  mixed.threads = 1;
+  mixed.remote = &remote;
+  const auto o = campaign::Execute(s.c, s.plan, s.dir / "mixed", mixed);
+  EXPECT_EQ(o.done_now, 24u);
+  EXPECT_EQ(o.done_remote, remote.simulated);
+  EXPECT_GT(remote.simulated, 0u);
+  EXPECT_LT(remote.simulated, 24u);  // the local thread took some of the queue
+  EXPECT_TRUE(remote.Finished());
+  long long rows_local = 0, rows_mixed = 0;
+  const RunTable a = ReadRuns(s.dir / "local", &rows_local);
+  const RunTable b = ReadRuns(s.dir / "mixed", &rows_mixed);
+  EXPECT_EQ(rows_mixed, 24);
+  ExpectSameRuns(a, b);
+
+  // The same folder again: every run is stored, so nothing is simulated and the workers are told
+  // at once that there is no work.
+  InProcessWorkers again(s.plan, 3);
+  mixed.remote = &again;
+  const auto o2 = campaign::Execute(s.c, s.plan, s.dir / "mixed", mixed);
+  EXPECT_EQ(o2.done_now, 0u);
+  EXPECT_EQ(again.simulated, 0u);
+  EXPECT_TRUE(again.Finished());
+}
+
+TEST(CampaignExecuteTest, RemoteDuplicatesAndFailuresStopTheCampaignAndLeaveItResumable) {
+  CampaignDir s;
+  {
+    InProcessWorkers remote(s.plan, 1);
+    remote.duplicate_once = true;
+    campaign::ExecuteOptions opt;
+    opt.threads = 1;
+    opt.remote = &remote;
+    try {
+      campaign::Execute(s.c, s.plan, s.dir / "dup", opt);
+      FAIL() << "a duplicate record must be refused";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("which it was not given"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(remote.Finished());  // drained before the error is rethrown
+  }
+  {
+    InProcessWorkers remote(s.plan, 2);
+    remote.fail_after = 3;
+    campaign::ExecuteOptions opt;
+    opt.threads = 1;
+    opt.remote = &remote;
+    EXPECT_THROW(campaign::Execute(s.c, s.plan, s.dir / "fail", opt), Error);
+    EXPECT_TRUE(remote.Finished());
+  }
+  // The same folder resumes and ends with every run once.
+  campaign::ExecuteOptions opt;
+  opt.threads = 2;
+  const auto o = campaign::Execute(s.c, s.plan, s.dir / "fail", opt);
+  EXPECT_GT(o.done_before, 0u);
+  long long rows = 0;
+  const RunTable t = ReadRuns(s.dir / "fail", &rows);
+  EXPECT_EQ(rows, 24);
+  EXPECT_EQ(t.size(), 24u);
+}
+
+TEST(CampaignExecuteTest, RunRecordWireFormatRoundTripsAndRefusesDamage) {
+  campaign::RunRecord r;
+  r.index = 17;
+  r.status = "diverged";
+  r.reason = "|nu| > 1e3 at t = 0.5 s";
+  r.controller_type = "pid";
+  r.t_end = 0.5;
+  r.steps = 50;
+  r.wall_s = 0.012;
+  r.metrics.metrics.push_back({"pos_rmse", 0.125, "m", "rms position error", true});
+  r.metrics.metrics.push_back({"settling_time_pos", std::nan(""), "s", "never settles", true});
+  r.metrics.metrics.push_back({"compute_ns_p99", 1234.5, "ns", "wall clock", false});
+  const std::string bytes = campaign::EncodeRunRecord(r);
+  const campaign::RunRecord d = campaign::DecodeRunRecord(bytes);
+  EXPECT_EQ(d.index, 17u);
+  EXPECT_EQ(d.status, r.status);
+  EXPECT_EQ(d.reason, r.reason);
+  EXPECT_EQ(d.controller_type, "pid");
+  EXPECT_EQ(d.t_end, 0.5);
+  EXPECT_EQ(d.steps, 50u);
+  EXPECT_EQ(d.wall_s, 0.012);
+  ASSERT_EQ(d.metrics.size(), 3u);
+  EXPECT_EQ(d.metrics.metrics[0].value, 0.125);
+  EXPECT_TRUE(std::isnan(d.metrics.metrics[1].value));
+  EXPECT_FALSE(d.metrics.metrics[2].deterministic);
+  EXPECT_EQ(d.metrics.metrics[2].unit, "ns");
+  for (std::size_t cut : {std::size_t{0}, std::size_t{7}, bytes.size() / 2, bytes.size() - 1}) {
+    EXPECT_THROW(campaign::DecodeRunRecord(std::string_view(bytes).substr(0, cut)), Error) << cut;
+  }
+  EXPECT_THROW(campaign::DecodeRunRecord(bytes + "x"), Error);
+  std::string bad_magic = bytes;
+  bad_magic[0] ^= 1;
+  EXPECT_THROW(campaign::DecodeRunRecord(bad_magic), Error);
 }
 
 TEST(CampaignExecuteTest, ResumesAfterCancellationWithEveryRunOnce) {

@@ -18,9 +18,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "uvtrack/metrics/metrics.hpp"
 #include "uvtrack/scenario/scenario.hpp"
+#include "uvtrack/sim/simulator.hpp"
 
 namespace uvtrack::campaign {
 
@@ -102,6 +105,49 @@ struct Plan {
 /// Throws uvtrack::Error located in the campaign file when a value is refused.
 Plan MakePlan(const Campaign& c);
 
+/// The result of one run as the database stores it: what a worker (a thread, or another process
+/// of a distributed campaign) hands to the writer.
+struct RunRecord {
+  std::size_t index = 0;        ///< RunKey::index
+  std::string status;           ///< sim::ToString(RunStatus), or "error"
+  std::string reason;
+  std::string controller_type;
+  double t_end = 0.0;
+  std::size_t steps = 0;
+  double wall_s = 0.0;
+  metrics::MetricSet metrics;
+};
+
+/// Simulates run `run_index` of `plan` (reusing `scratch`'s log memory) and, when `log_dir` is not
+/// empty, writes its log to log_dir/run_<index>.csv (whole, then renamed). A run that throws is a
+/// result with status "error". nullopt when the run was cut short by a cancellation request.
+/// Throws uvtrack::WriteError when the log cannot be written.
+std::optional<RunRecord> SimulateRun(const Plan& plan, std::size_t run_index, sim::RunResult* scratch,
+                                     const std::filesystem::path& log_dir);
+
+/// A record as bytes and back, for sending it between processes of the same build (doubles are
+/// copied bit for bit, so a decoded record stores exactly what the sender computed). Decode throws
+/// uvtrack::Error for truncated or malformed bytes.
+std::string EncodeRunRecord(const RunRecord& r);
+RunRecord DecodeRunRecord(std::string_view bytes);
+
+/// Workers outside this process (docs/campaigns.md "Distributed campaigns"): Execute's writer
+/// loop polls it between the records of its own threads. The implementation owns the transport
+/// (the CLI's is MPI, apps/uvtrack/mpi_campaign.cpp); Execute owns the queue and the database.
+class RemoteWorkers {
+ public:
+  virtual ~RemoteWorkers() = default;
+  /// Handles the messages that have arrived, without waiting for more: every finished record is
+  /// given to `store`; every worker that asks for work gets `next()` (nullopt: no more work, and
+  /// that worker stops). Returns true when it handled at least one message. May throw
+  /// uvtrack::Error for a worker's failure: Execute then hands out no more work, goes on polling
+  /// until Finished, and rethrows the first error.
+  virtual bool Poll(const std::function<std::optional<std::size_t>()>& next,
+                    const std::function<void(RunRecord&&)>& store) = 0;
+  /// True once every remote worker has been told that there is no more work.
+  virtual bool Finished() const = 0;
+};
+
 /// Progress of Execute, reported from the writer thread after every stored run.
 struct Progress {
   std::size_t total = 0;         ///< runs of the campaign
@@ -115,6 +161,9 @@ struct ExecuteOptions {
   unsigned threads = 0;          ///< worker threads; 0: std::thread::hardware_concurrency()
   bool keep_logs = false;        ///< write DIR/logs/run_<index>.csv for every run
   std::function<void(const Progress&)> progress;  ///< called from the writer thread
+  /// Workers in other processes sharing the runs with this process's threads (a dynamic queue:
+  /// each worker takes the next pending run when it is free). nullptr: this process alone.
+  RemoteWorkers* remote = nullptr;
 };
 
 struct Outcome {
@@ -124,6 +173,7 @@ struct Outcome {
   std::size_t failures = 0;      ///< runs in the database that did not reach their end
   bool interrupted = false;      ///< stopped by a cancellation request (common/cancel.hpp)
   unsigned threads = 1;
+  std::size_t done_remote = 0;   ///< of done_now, the runs simulated by ExecuteOptions::remote
 };
 
 /// The database of a campaign folder.
