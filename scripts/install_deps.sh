@@ -13,6 +13,7 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev
   gnuplot-nox
   libsqlite3-dev
+  openmpi-bin libopenmpi-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
   chromium
 )

@@ -66,3 +66,13 @@ add_test(NAME browser.html_reports
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/html_reports.sh $<TARGET_FILE:uvtrack_cli> ${PROJECT_SOURCE_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/html_reports)
 set_tests_properties(browser.html_reports PROPERTIES TIMEOUT 300)
+
+# A distributed campaign under a real Open MPI job (docs/campaigns.md "Distributed campaigns"):
+# `mpiexec -n 2 --oversubscribe` gives the single-process rows, reports a bad file once, and resumes
+# after its ranks are killed with SIGKILL. Registered when the CLI is built with MPI.
+if(UVTRACK_MPI)
+  add_test(NAME mpi.campaign
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/campaign_mpi.sh $<TARGET_FILE:uvtrack_cli> ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_BINARY_DIR}/mpi_campaign ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.campaign PROPERTIES TIMEOUT 300)
+endif()
