@@ -28,7 +28,7 @@ SAN_DIR ?= build-sanitize
 SAN_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 test-sanitize: deps
 	@cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUVTRACK_BUILD_TESTS=ON \
-	  -DUVTRACK_BUILD_EXAMPLES=OFF -DUVTRACK_BUILD_BENCHMARKS=OFF -DUVTRACK_WITH_PYTHON=OFF \
+	  -DUVTRACK_BUILD_EXAMPLES=OFF -DUVTRACK_BUILD_BENCHMARKS=OFF -DUVTRACK_WITH_PYTHON=OFF -DUVTRACK_WITH_MPI=OFF \
 	  "-DCMAKE_CXX_FLAGS=$(SAN_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SAN_FLAGS)" > /dev/null
 	@cmake --build $(SAN_DIR) -j $(JOBS)
 	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
@@ -49,7 +49,7 @@ deps-fuzz:
 fuzz-build: deps-fuzz
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) \
 	  -DUVTRACK_BUILD_FUZZERS=ON -DUVTRACK_BUILD_TESTS=OFF -DUVTRACK_BUILD_EXAMPLES=OFF \
-	  -DUVTRACK_BUILD_BENCHMARKS=OFF -DUVTRACK_WITH_PYTHON=OFF "-DCMAKE_CXX_FLAGS=$(FUZZ_FLAGS)" \
+	  -DUVTRACK_BUILD_BENCHMARKS=OFF -DUVTRACK_WITH_PYTHON=OFF -DUVTRACK_WITH_MPI=OFF "-DCMAKE_CXX_FLAGS=$(FUZZ_FLAGS)" \
 	  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" > /dev/null
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target uvtrack_fuzzers uvtrack_cli
 
