@@ -15,6 +15,7 @@
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
 #include "uvtrack/output/plots.hpp"
+#include "uvtrack/output/progress.hpp"
 
 namespace uvtrack::cli {
 
@@ -22,63 +23,27 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string Seconds(double s) {
-  if (!(s >= 0.0) || s > 1e7) return "?";
-  std::ostringstream os;
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) {
-    os << t / 3600 << " h " << (t % 3600) / 60 << " min";
-  } else if (t >= 60) {
-    os << t / 60 << " min " << t % 60 << " s";
-  } else {
-    os << t << " s";
-  }
-  return os.str();
-}
-
-/// Progress on stderr: one line rewritten in place (\r) on a terminal, plain lines every few
-/// seconds otherwise (a log file, CI), and always a last line.
+/// Progress on stderr (output::ProgressLine): runs done/total, the rate of this session, the ETA
+/// and the failures so far; always a last line.
 class ProgressPrinter {
  public:
-  ProgressPrinter() : tty_(isatty(STDERR_FILENO) == 1) {}
-
   void operator()(const campaign::Progress& p) {
-    const auto now = Clock::now();
     const bool last = p.done == p.total;
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (printed_ && !last && since < (tty_ ? 0.2 : 5.0)) return;
-    last_ = now;
-    printed_ = true;
     const std::size_t now_done = p.done - p.done_before;
     const double rate = p.elapsed_s > 0.0 ? static_cast<double>(now_done) / p.elapsed_s : 0.0;
     std::ostringstream os;
     os << "  " << p.done << "/" << p.total << " runs";
     if (p.done_before > 0) os << " (" << p.done_before << " resumed)";
     os << ", " << FormatNumber(rate, 3) << " runs/s";
-    if (!last) os << ", ETA " << (rate > 0.0 ? Seconds(static_cast<double>(p.total - p.done) / rate) : std::string("?"));
+    if (!last) os << ", " << output::EtaText(static_cast<double>(p.total - p.done), rate);
     os << ", " << p.failures << " failed";
-    if (tty_) {
-      std::string line = os.str();
-      if (line.size() < width_) line.append(width_ - line.size(), ' ');
-      width_ = os.str().size();
-      std::cerr << "\r" << line << (last ? "\n" : "") << std::flush;
-      pending_ = !last;
-    } else {
-      std::cerr << os.str() << "\n" << std::flush;
-    }
+    line_.Show(os.str(), last);
   }
   /// Ends a pending \r line (before other messages).
-  void Finish() {
-    if (pending_) std::cerr << "\n";
-    pending_ = false;
-  }
+  void Finish() { line_.Break(); }
 
  private:
-  bool tty_;
-  bool printed_ = false;
-  bool pending_ = false;  ///< a \r line without its newline yet
-  std::size_t width_ = 0;
-  Clock::time_point last_ = Clock::now();
+  output::ProgressLine line_ = output::ProgressLine::ForStderr(&std::cerr);
 };
 
 /// The robustness matrix and the distribution plot of the first report metric; a missing gnuplot

@@ -1,10 +1,14 @@
 // `uvtrack tune` (docs/tuning.md): the command-line face of tune::Tune.
 #include "tune_command.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -13,6 +17,7 @@
 #include "uvtrack/common/text_file.hpp"
 #include "uvtrack/output/json.hpp"
 #include "uvtrack/output/plots.hpp"
+#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
 #include "uvtrack/scenario/scenario.hpp"
@@ -87,20 +92,29 @@ int RunTuneCommand(TuneCommand c, bool quiet, bool plots) {
   for (const auto& w : s.warnings()) std::cerr << "warning: " << w << "\n";
   c.options.controller = ControllerIndex(s, c.controller_name, c.scenario_file);
   c.controller_name = s.controller_name(c.options.controller);
+  // One line per iteration (rewritten in place on a terminal): the optimiser's budget is
+  // --max-iterations objective calls, so the ETA is an upper bound (it may converge sooner).
+  auto line = std::make_shared<output::ProgressLine>(quiet ? nullptr : &std::cerr,
+                                                     isatty(STDERR_FILENO) == 1, /*plain_period_s=*/0.0);
   if (!quiet) {
-    c.options.minimize.on_iteration = [t0](const tune::IterationRecord& rec) {
+    const int budget = c.options.minimize.max_iterations;
+    c.options.minimize.on_iteration = [t0, line, budget](const tune::IterationRecord& rec) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cerr << "  iteration " << rec.iteration << ": objective " << FormatNumber(rec.f, 6) << ", best "
-                << FormatNumber(rec.best, 6) << " (" << rec.evaluations << " evaluations, " << std::fixed
-                << std::setprecision(1) << wall << " s)\n"
-                << std::flush;
-      std::cerr.unsetf(std::ios::floatfield);
+      const double rate = wall > 0.0 ? rec.iteration / wall : 0.0;  // iterations per second
+      std::ostringstream os;
+      os << "  iteration " << rec.iteration << " of at most " << budget << ": objective " << FormatNumber(rec.f, 6)
+         << ", best " << FormatNumber(rec.best, 6) << "; " << rec.evaluations << " evaluations ("
+         << rec.infeasible << " infeasible), " << FormatNumber(wall > 0.0 ? rec.evaluations / wall : 0.0, 3)
+         << " evaluations/s, " << output::DurationText(wall) << ", ETA at most "
+         << (rate > 0.0 ? output::DurationText(std::max(0, budget - rec.iteration) / rate) : std::string("?"));
+      line->Show(os.str(), rec.iteration >= budget);
       return true;
     };
     std::cerr << "tuning " << c.controller_name << ": " << c.options.params.size() << " parameter selection(s) (" << c.params_text << "), "
               << tune::ToString(c.options.minimize.method) << ", objective " << c.objective_text << "\n";
   }
   const tune::TuneResult r = tune::Tune(s.spec(), c.options);
+  line->Break();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // The tuned scenario is validated again from its own text before anything is written.

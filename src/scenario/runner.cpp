@@ -16,6 +16,7 @@
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/html_report.hpp"
 #include "uvtrack/output/json.hpp"
+#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/plot_thinning.hpp"
 #include "uvtrack/output/plots.hpp"
 #include "uvtrack/output/staging.hpp"
@@ -29,21 +30,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Prints progress only once a run has taken more than 2 s, then about once per second.
-sim::ProgressFn MakeProgress(std::ostream* os, const std::string& label) {
-  if (!os) return {};
-  auto start = std::make_shared<Clock::time_point>(Clock::now());
-  auto last = std::make_shared<Clock::time_point>(*start);
-  return [os, label, start, last](double fraction) {
-    const auto now = Clock::now();
-    const double since_start = std::chrono::duration<double>(now - *start).count();
-    const double since_last = std::chrono::duration<double>(now - *last).count();
-    if (since_start < 2.0 || (since_last < 1.0 && fraction < 1.0)) return;
-    *last = now;
-    *os << "  " << label << ": " << std::fixed << std::setprecision(0) << fraction * 100.0 << " % ("
-        << std::setprecision(1) << since_start << " s)\n"
-        << std::flush;
-  };
+/// output::SimulationProgress for a run of `setup`: silent for runs shorter than 2 s.
+sim::ProgressFn MakeProgress(std::ostream* os, const RunSetup& setup) {
+  return output::SimulationProgress(os, setup.controller_name, setup.simulator->config().duration);
 }
 
 void WriteText(const fs::path& p, const std::string& text) { output::WriteTextFile(p, text); }
@@ -148,7 +137,7 @@ void MaybePlot(const Scenario& s, const std::vector<output::PlotSeries>& series,
 
 namespace {
 sim::RunResult SimulateSetup(const RunSetup& setup, std::ostream* progress) {
-  return setup.simulator->Run(setup.initial_state, setup.seed, MakeProgress(progress, setup.controller_name));
+  return setup.simulator->Run(setup.initial_state, setup.seed, MakeProgress(progress, setup));
 }
 }  // namespace
 
@@ -345,7 +334,7 @@ RunSummary RunOne(const Scenario& s, std::size_t i, const RunOutputOptions& opt,
   RunOutputSink sink(s, dir / "log.csv", out_dir, sim.max_log_rows(), sim.config().log_period, output::PlotOptions{}.max_points);
   sim::RunResult result;
   const auto t0 = Clock::now();
-  sim.RunStreaming(setup.initial_state, setup.seed, &sink, &result, MakeProgress(opt.progress, setup.controller_name));
+  sim.RunStreaming(setup.initial_state, setup.seed, &sink, &result, MakeProgress(opt.progress, setup));
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   RunSummary sum = SummaryOf(setup, result, wall);
   sum.metrics = sink.Finish(result);

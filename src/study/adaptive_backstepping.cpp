@@ -299,7 +299,7 @@ StudyContent RunAdaptiveBackstepping(const StudyContext& ctx) {
       const std::filesystem::path dir = ctx.dir / "runs" / ("reading_" + rd.name);
       std::filesystem::create_directories(dir);
       output::WriteTextFile(dir / "resolved_scenario.yaml", sr.ResolvedYaml());
-      const sim::RunResult a = SimulateOnly(sr, 0), b = SimulateOnly(sr, 1);
+      const sim::RunResult a = SimulateOnly(ctx, sr, 0), b = SimulateOnly(ctx, sr, 1);
       for (const sim::RunResult* x : {&a, &b}) {
         ++out.runs;
         out.diverged_runs += x->status != sim::RunStatus::kReachedEnd ? 1 : 0;

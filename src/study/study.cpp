@@ -158,6 +158,8 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   ctx.dir = stage.dir();
   ctx.options = &options;
   ctx.study = name;
+  internal::StudyProgress progress;
+  ctx.progress = &progress;
   const auto t0 = std::chrono::steady_clock::now();
   internal::StudyContent content;
   try {

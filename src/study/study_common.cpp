@@ -1,10 +1,12 @@
 #include "study/study_internal.hpp"
 
+#include <chrono>
 #include <sstream>
 
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/output/csv.hpp"
+#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/staging.hpp"
 
 namespace uvtrack::study::internal {
@@ -36,9 +38,33 @@ void CountRuns(const CaseRuns& c, StudyContent* out) {
   for (const auto& r : c.results) out->diverged_runs += r.status != sim::RunStatus::kReachedEnd ? 1 : 0;
 }
 
-sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i) {
+namespace {
+
+/// One run of a study: the progress line before it ("  STUDY: run 13 (2 failed so far, 1 min 05 s):
+/// LABEL"), the simulation's own progress when it takes more than 2 s, and the count after it.
+sim::RunResult CountedRun(const StudyContext& ctx, const scenario::RunSetup& setup, const std::string& label) {
+  std::ostream* os = ctx.options != nullptr ? ctx.options->progress : nullptr;
+  StudyProgress* p = ctx.progress;
+  if (p != nullptr) ++p->runs;
+  if (os != nullptr) {
+    *os << "  " << ctx.study << ": ";
+    if (p != nullptr) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - p->start).count();
+      *os << "run " << p->runs << " (" << p->failed << " failed so far, " << output::DurationText(wall) << "): ";
+    }
+    *os << label << "\n" << std::flush;
+  }
+  sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed,
+                                          output::SimulationProgress(os, label, setup.simulator->config().duration));
+  if (p != nullptr && r.status != sim::RunStatus::kReachedEnd) ++p->failed;
+  return r;
+}
+
+}  // namespace
+
+sim::RunResult SimulateOnly(const StudyContext& ctx, const scenario::Scenario& s, std::size_t i) {
   const scenario::RunSetup setup = s.Build(i);
-  return setup.simulator->Run(setup.initial_state, setup.seed);
+  return CountedRun(ctx, setup, s.name() + " / " + setup.controller_name);
 }
 
 CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const scenario::Scenario& s,
@@ -50,11 +76,7 @@ CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const sc
   output::WriteTextFile(dir / "resolved_scenario.yaml", s.ResolvedYaml());
   for (std::size_t i = 0; i < s.num_controllers(); ++i) {
     const scenario::RunSetup setup = s.Build(i);
-    if (ctx.options->progress) {
-      *ctx.options->progress << "  " << ctx.study << ": " << case_name << " / " << setup.controller_name << "\n"
-                             << std::flush;
-    }
-    sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
+    sim::RunResult r = CountedRun(ctx, setup, case_name + " / " + setup.controller_name);
     if (CancelRequested()) throw Interrupted(CancelSignal());  // Ctrl-C: no analysis, nothing committed
     scenario::RunSummary sum = scenario::Summarize(s, setup, r, 0.0);
     const fs::path rd = dir / sum.controller;

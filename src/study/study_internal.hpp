@@ -1,6 +1,7 @@
 // Private building blocks of the reproduction studies (src/study/*.cpp).
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,10 +16,18 @@
 namespace uvtrack::study::internal {
 
 /// Where a study writes (the staging folder) and how.
+/// The study's runs so far, for its progress lines (RunCase and SimulateOnly count them).
+struct StudyProgress {
+  std::size_t runs = 0;    ///< runs started
+  std::size_t failed = 0;  ///< finished runs that did not reach their end
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+};
+
 struct StudyContext {
   std::filesystem::path dir;
   const StudyOptions* options = nullptr;
   std::string study;
+  StudyProgress* progress = nullptr;  ///< null: not counted (quiet or not a reproduction)
 };
 
 /// What a study returns to the report writer.
@@ -55,7 +64,7 @@ CaseRuns RunCase(const StudyContext& ctx, const std::string& case_name, const sc
                  bool write_logs = true);
 
 /// Simulates controller i without writing anything (sweeps).
-sim::RunResult SimulateOnly(const scenario::Scenario& s, std::size_t i);
+sim::RunResult SimulateOnly(const StudyContext& ctx, const scenario::Scenario& s, std::size_t i);
 
 /// Figures of any labelled logs into figures/<folder>/: the standard figures selected and the
 /// telemetry plots (no-op without plots or gnuplot; a figure gnuplot cannot draw is a warning).

@@ -141,11 +141,12 @@ struct Sweep {
   int diverged = 0;
 };
 
-Sweep SeedSweep(const std::string& file, double steady_from, std::size_t* runs, std::size_t* diverged) {
+Sweep SeedSweep(const StudyContext& ctx, const std::string& file, double steady_from, std::size_t* runs,
+                std::size_t* diverged) {
   Sweep s;
   for (int seed = 1; seed <= kSweepSeeds; ++seed) {
     const scenario::Scenario sc = LoadStudyScenario(kStudy, file, {"seed=" + std::to_string(seed)});
-    const sim::RunResult r = SimulateOnly(sc, 0);
+    const sim::RunResult r = SimulateOnly(ctx, sc, 0);
     ++*runs;
     const CaseNumbers n = Analyse(r, steady_from);
     if (!n.reached_end) {
@@ -395,8 +396,8 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
   const CaseNumbers co_s = Analyse(co.results[co.index(kSign)], cosine_steady);
 
   if (ctx.options->progress) *ctx.options->progress << "  " << kStudy << ": seed sweep (2 x " << kSweepSeeds << " runs)\n";
-  const Sweep sw_sp = SeedSweep("spiral.yaml", spiral_steady, &out.runs, &out.diverged_runs);
-  const Sweep sw_co = SeedSweep("cosine.yaml", cosine_steady, &out.runs, &out.diverged_runs);
+  const Sweep sw_sp = SeedSweep(ctx, "spiral.yaml", spiral_steady, &out.runs, &out.diverged_runs);
+  const Sweep sw_co = SeedSweep(ctx, "cosine.yaml", cosine_steady, &out.runs, &out.diverged_runs);
 
   const ReadingInputs def_in{sp_t, sp_s, co_t, co_s, &sp.log(kTanh), &co.log(kTanh), &spiral.nominal_params(),
                             spiral_steady, cosine_steady};
@@ -423,7 +424,7 @@ StudyContent RunUnderactuatedNtsmc(const StudyContext& ctx) {
     std::filesystem::create_directories(dir);
     output::WriteTextFile(dir / "spiral_resolved_scenario.yaml", rs.ResolvedYaml());
     output::WriteTextFile(dir / "cosine_resolved_scenario.yaml", rc.ResolvedYaml());
-    std::array<sim::RunResult, 4> r = {SimulateOnly(rs, 0), SimulateOnly(rs, 1), SimulateOnly(rc, 0), SimulateOnly(rc, 1)};
+    std::array<sim::RunResult, 4> r = {SimulateOnly(ctx, rs, 0), SimulateOnly(ctx, rs, 1), SimulateOnly(ctx, rc, 0), SimulateOnly(ctx, rc, 1)};
     for (const auto& x : r) {
       ++out.runs;
       out.diverged_runs += x.status != sim::RunStatus::kReachedEnd ? 1 : 0;

@@ -91,7 +91,7 @@ double Callback(unsigned n, const double* z, double* grad, void* data) {
       c.result->x = points[0];
       c.result->f = f0;
     }
-    IterationRecord rec{c.result->iterations, c.result->evaluations, f0, c.best, points[0]};
+    IterationRecord rec{c.result->iterations, c.result->evaluations, f0, c.best, points[0], 0};
     c.result->history.push_back(rec);
     if (c.options->on_iteration && !c.options->on_iteration(rec)) {
       c.result->stopped = true;

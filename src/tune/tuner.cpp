@@ -272,18 +272,27 @@ TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) 
 
   MinimizeOptions mo = options.minimize;
   const auto user = options.minimize.on_iteration;
-  mo.on_iteration = [&user](const IterationRecord& rec) {
+  int infeasible = 0;              // penalised evaluations so far
+  std::vector<int> infeasible_at;  // ... at each iteration, for the history
+  mo.on_iteration = [&](const IterationRecord& rec) {
+    IterationRecord r = rec;
+    r.infeasible = infeasible;
+    infeasible_at.push_back(infeasible);
     if (CancelRequested()) return false;
-    return user ? user(rec) : true;
+    return user ? user(r) : true;
   };
   const BatchObjective f = [&](const std::vector<Eigen::VectorXd>& points) {
     std::vector<double> v;
     for (const Evaluation& e : EvaluateBatch(spec, archive, points, options, out.penalty, out.threads)) {
       v.push_back(e.objective);
+      if (!e.feasible) ++infeasible;
     }
     return v;
   };
   out.run = Minimize(f, out.x0, out.lower, out.upper, mo);
+  for (std::size_t k = 0; k < out.run.history.size() && k < infeasible_at.size(); ++k) {
+    out.run.history[k].infeasible = infeasible_at[k];
+  }
   if (CancelRequested()) throw Interrupted(CancelSignal());
   // The initial point is the first iteration, so the best point is never worse than it.
   out.x = out.run.x;

@@ -47,6 +47,10 @@ struct IterationRecord {
   double f = 0.0;         ///< objective at x
   double best = 0.0;      ///< lowest f so far
   Eigen::VectorXd x;      ///< the point, in the parameters' own units
+  /// Evaluations so far whose objective was a penalty (a realisation not valid, diverged or with
+  /// a non-finite term). Counted by tune::Tune, in the records it passes on and in its history;
+  /// Minimize alone, which cannot tell a penalty from a value, leaves it 0.
+  int infeasible = 0;
 };
 
 struct MinimizeOptions {
