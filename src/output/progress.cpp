@@ -80,7 +80,7 @@ std::string Readable(double x) {
 
 }  // namespace
 
-sim::ProgressFn SimulationProgress(std::ostream* os, const std::string& label, double duration_s) {
+sim::ProgressFn SimulationProgress(std::ostream* os, const std::string& label, double duration_s, double quiet_s) {
   if (os == nullptr) return {};
   struct State {
     explicit State(std::ostream* o) : line(ProgressLine::ForStderr(o)) {}
@@ -89,10 +89,10 @@ sim::ProgressFn SimulationProgress(std::ostream* os, const std::string& label, d
     bool shown = false;
   };
   auto st = std::make_shared<State>(os);
-  return [st, label, duration_s](double fraction) {
+  return [st, label, duration_s, quiet_s](double fraction) {
     const double wall = std::chrono::duration<double>(Clock::now() - st->start).count();
     const bool last = fraction >= 1.0;
-    if (wall < 2.0 && !st->shown) return;
+    if (wall < quiet_s && !st->shown) return;
     if (last && !st->shown) return;
     const double simulated = fraction * duration_s;
     const double rate = wall > 0.0 ? simulated / wall : 0.0;  // simulated seconds per wall second

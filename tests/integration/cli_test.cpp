@@ -1171,7 +1171,9 @@ TEST_F(CliTest, TuneWritesATunedScenarioThatRunsAsIs) {
                               "controllers[0].kp[0]=1:200,controllers[0].kd[0]=1:300", "--max-iterations", "5",
                               "--out", Out().string()});
   ASSERT_EQ(r.exit_code, 0) << r.Describe();
-  EXPECT_TRUE(Contains(r.err, "iteration 1: objective ")) << "progress on stderr\n" << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "iteration 1 of at most 5: objective ")) << "progress on stderr\n" << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "(0 infeasible)")) << r.Describe();
+  EXPECT_TRUE(Contains(r.err, "ETA at most ")) << r.Describe();
   for (const char* f : {"tuned_scenario.yaml", "history.csv", "tune.json", "tune.md", "history.png", "history.svg"}) {
     EXPECT_TRUE(fs::exists(Out() / f)) << f;
   }

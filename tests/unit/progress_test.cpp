@@ -2,6 +2,7 @@
 // forms of ProgressLine, and the simulation progress callback's silence for short runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -58,6 +59,20 @@ TEST(ProgressTest, NullStreamIsQuietAndShortSimulationsPrintNothing) {
   const sim::ProgressFn f = SimulationProgress(&os, "pid", 10.0);
   for (double x : {0.25, 0.5, 1.0}) f(x);  // well within 2 s of wall time
   EXPECT_EQ(os.str(), "");
+}
+
+TEST(ProgressTest, SimulationProgressAfterTheQuietTimeEndsWithTheWallTime) {
+  std::ostringstream os;
+  const sim::ProgressFn f = SimulationProgress(&os, "pid", 2000.0, /*quiet_s=*/0.0);
+  f(0.43);
+  f(0.5);  // within the plain period of 5 s: dropped
+  f(1.0);
+  const std::string out = os.str();
+  EXPECT_EQ(out.find("  pid: 43 % (860 of 2000 s simulated), "), 0u) << out;
+  EXPECT_NE(out.find("x real time, ETA "), std::string::npos) << out;
+  EXPECT_EQ(out.find("50 %"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n  pid: 100 % (2000 of 2000 s simulated), "), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 2) << out;
 }
 
 }  // namespace

@@ -47,10 +47,11 @@ class ProgressLine {
   std::chrono::steady_clock::time_point last_;
 };
 
-/// The progress of one simulation, for Simulator::Run: silent for its first 2 s of wall time,
-/// then "  LABEL: 43 % (860 of 2000 s simulated), 95x real time, ETA 12 s" through a
+/// The progress of one simulation, for Simulator::Run: silent for its first `quiet_s` of wall
+/// time, then "  LABEL: 43 % (860 of 2000 s simulated), 95x real time, ETA 12 s" through a
 /// ProgressLine (plain lines every 5 s when stderr is not a terminal), and a last line at 100 %
-/// when it printed anything before. Null `os`: no callback.
-sim::ProgressFn SimulationProgress(std::ostream* os, const std::string& label, double duration_s);
+/// ("..., 26 s": the wall time) when it printed anything before. Null `os`: no callback.
+sim::ProgressFn SimulationProgress(std::ostream* os, const std::string& label, double duration_s,
+                                   double quiet_s = 2.0);
 
 }  // namespace uvtrack::output
