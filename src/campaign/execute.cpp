@@ -6,8 +6,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
-#include <exception>
 #include <cstring>
+#include <exception>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -188,8 +188,8 @@ std::optional<RunRecord> SimulateRun(const Plan& plan, std::size_t run_index, si
 
 namespace {
 
-// The wire format of a record: fixed-width little-endian-as-in-memory fields (the same build on
-// every process), strings as a 64-bit length and the bytes.
+// The wire format of a record: fixed-width fields in the machine's own byte order (the same build
+// on every process), strings as a 64-bit length and the bytes.
 class Encoder {
  public:
   void U64(std::uint64_t v) { Raw(&v, sizeof v); }
@@ -451,7 +451,9 @@ Outcome Execute(const Campaign& c, const Plan& plan, const fs::path& out_dir, co
       if (remote == nullptr) {
         cv.wait(lock, ready);
       } else if (!polled) {
-        cv.wait_for(lock, std::chrono::microseconds(500), ready);
+        // Woken by a local record; otherwise back to the remote workers within 0.5 ms (also once
+        // the local threads are done, so this loop never spins).
+        cv.wait_for(lock, std::chrono::microseconds(500), [&] { return !queue.empty(); });
       }
       if (!queue.empty()) {
         rec = std::move(queue.front());
