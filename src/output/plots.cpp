@@ -15,6 +15,9 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <thread>
+#include <atomic>
+#include <exception>
 
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
@@ -225,7 +228,9 @@ std::string FormatLoop(const PlotOptions& o, std::string_view base, const std::s
   if (o.svg) formats += formats.empty() ? "svg" : " svg";
   const std::string size = std::to_string(o.width) + "," + std::to_string(o.height);
   std::string s;
-  s += "do for [fmt in \"" + formats + "\"] {\n";
+  // `gnuplot -e "formats='svg'" SCRIPT` draws one format; uvtrack runs one process per format.
+  s += "if (!exists(\"formats\")) formats = \"" + formats + "\"\n";
+  s += "do for [fmt in formats] {\n";
   s += "  if (fmt eq \"png\") {\n";
   s += "    set terminal pngcairo size " + size + " enhanced font 'Sans,11'\n";
   s += "    set output " + Gp(std::string(base) + ".png") + "\n";
@@ -351,10 +356,11 @@ std::string ImageProblem(const fs::path& img) {
   return "";
 }
 
-void RunGnuplot(const PlotOptions& o, const fs::path& dir, const std::string& script,
+/// Runs `script` in `dir` for one image format ("png" or "svg") and checks `images`.
+void RunGnuplot(const PlotOptions& o, const fs::path& dir, const std::string& script, const std::string& format,
                 const std::vector<fs::path>& images) {
-  const std::string cmd =
-      "cd " + ShellQuote(dir.string()) + " && " + ShellQuote(o.gnuplot) + " -d " + ShellQuote(script) + " 2>&1";
+  const std::string cmd = "cd " + ShellQuote(dir.string()) + " && " + ShellQuote(o.gnuplot) + " -d -e " +
+                          ShellQuote("formats='" + format + "'") + " " + ShellQuote(script) + " 2>&1";
   const CommandResult r = RunShell(cmd);
   // A file system that is full (or nearly) explains a failed or incomplete figure: that is a
   // failure to write the results, not a figure gnuplot cannot draw.
@@ -394,13 +400,63 @@ void MakeDirs(const fs::path& dir) {
   if (ec) throw Error("cannot create plot directory " + (dir / "plotdata").string() + ": " + ec.message());
 }
 
-// Writes <base>.gp, runs gnuplot, appends the images to `out`.
+/// One gnuplot process to run: a script and the one image it draws.
+struct GnuplotJob {
+  fs::path dir;
+  std::string script;
+  std::string format;  ///< "png" or "svg"
+  fs::path image;
+};
+
+/// The gnuplot processes of one call, started together (plot_jobs at a time) once every script
+/// and data file is written. A failure is the first failed job's in the order they were queued,
+/// whatever the order they finished in, so the error is the same as a serial run's.
+class GnuplotQueue {
+ public:
+  explicit GnuplotQueue(const PlotOptions& o) : o_(o) {}
+
+  void Add(const fs::path& dir, const std::string& script, const std::vector<fs::path>& images) {
+    for (const auto& img : images) jobs_.push_back({dir, script, img.extension() == ".png" ? "png" : "svg", img});
+  }
+
+  void Run() const {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t width = std::min<std::size_t>(jobs_.size(), o_.plot_jobs > 0 ? o_.plot_jobs : hw);
+    std::vector<std::exception_ptr> errors(jobs_.size());
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+      for (std::size_t k = next++; k < jobs_.size(); k = next++) {
+        try {
+          RunGnuplot(o_, jobs_[k].dir, jobs_[k].script, jobs_[k].format, {jobs_[k].image});
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      }
+    };
+    if (width <= 1) {
+      work();
+    } else {
+      std::vector<std::thread> pool;
+      for (std::size_t w = 0; w < width; ++w) pool.emplace_back(work);
+      for (auto& t : pool) t.join();
+    }
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+
+ private:
+  const PlotOptions& o_;
+  std::vector<GnuplotJob> jobs_;
+};
+
+// Writes <base>.gp, queues its gnuplot processes (one per format), appends the images to `out`.
 void Render(const PlotOptions& o, const fs::path& dir, std::string_view base, std::string_view what,
-            const std::string& body, std::vector<fs::path>* out) {
+            const std::string& body, GnuplotQueue* queue, std::vector<fs::path>* out) {
   const std::string script = std::string(base) + ".gp";
   WriteTextFile(dir / script, Preamble(what, base) + FormatLoop(o, base, body));
   const auto images = Images(o, dir, base);
-  RunGnuplot(o, dir, script, images);
+  queue->Add(dir, script, images);
   out->insert(out->end(), images.begin(), images.end());
 }
 
@@ -1041,6 +1097,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
   }
 
   std::vector<fs::path> images;
+  GnuplotQueue queue(options);
   const std::string window = WindowLines(options, runs);
   for (Figure f : figs) {
     const std::string base(ToString(f));
@@ -1049,7 +1106,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
       case Figure::kPathXy:
       case Figure::kPathXz: {
         const auto refs = DistinctReferences(runs, kRefPosition);
-        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs), &images);
+        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs), &queue, &images);
         break;
       }
       case Figure::kPositionErrors: {
@@ -1058,7 +1115,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                                                {"err.z", "e_z = z_{ref} - z (m)", false, "", "", ""},
                                                {"err.pos", "|e_p| (m)", false, "", "", ""}};
         Render(options, dir, base, "position tracking errors (reference - actual, NED)",
-               SeriesBody(base, FigureTitle(options, "position errors"), specs, runs, {}, window), &images);
+               SeriesBody(base, FigureTitle(options, "position errors"), specs, runs, {}, window), &queue, &images);
         break;
       }
       case Figure::kAttitudeErrors: {
@@ -1066,7 +1123,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                                                {"err.theta", "e_θ (°)", true, "", "", ""},
                                                {"err.psi", "e_ψ (°)", true, "", "", ""}};
         Render(options, dir, base, "attitude errors (reference - actual Euler zyx angles, wrapped)",
-               SeriesBody(base, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &images);
+               SeriesBody(base, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &queue, &images);
         break;
       }
       case Figure::kControlInputs: {
@@ -1091,7 +1148,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                "actuation limits (red dotted), commanded values beyond it are cut off",
                SeriesBody(base, FigureTitle(options, "control inputs (solid: applied, dashed: commanded)"), specs,
                           runs, {}, window),
-               &images);
+               &queue, &images);
         break;
       }
       case Figure::kVelocities: {
@@ -1103,23 +1160,24 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
           specs.push_back({c, c + (i < 3 ? " (m/s)" : " (°/s)"), i >= 3, "ref." + c, "", ""});
         }
         Render(options, dir, base, "body velocities and their references",
-               SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs, window), &images);
+               SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs, window), &queue, &images);
         break;
       }
       case Figure::kActuators:
         Render(options, dir, base,
                "actuator channels act.*: applied (solid) and held command act.*.cmd (dashed, where logged); y range "
                "from the values and the channel limits (red dotted)",
-               ActuatorsBody(options, runs, actuators, window), &images);
+               ActuatorsBody(options, runs, actuators, window), &queue, &images);
         break;
       case Figure::kCurrent:
         Render(options, dir, base,
                "water current v_c in NED, its speed and the horizontal direction it flows towards (degrees from "
                "north, clockwise)",
-               CurrentBody(options, runs, current, window), &images);
+               CurrentBody(options, runs, current, window), &queue, &images);
         break;
     }
   }
+  queue.Run();
   return images;
 }
 
@@ -1202,7 +1260,9 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
     body += PlotCommand("plot", curves);
   }
   std::vector<fs::path> images;
-  Render(options, dir, plot.name, "telemetry " + plot.name, body, &images);
+  GnuplotQueue queue(options);
+  Render(options, dir, plot.name, "telemetry " + plot.name, body, &queue, &images);
+  queue.Run();
   return images;
 }
 

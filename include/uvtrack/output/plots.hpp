@@ -79,8 +79,15 @@ struct PlotOptions {
   int height = 800;                        ///< image height, px
   bool png = true;
   bool svg = true;
-  std::size_t max_points = 5000;           ///< rows per run in the plot data, >= 4
+  /// Rows per run in the plot data, >= 4. The default is two rows (a bucket's minimum and
+  /// maximum) per pixel column of the default 1200-px width: a panel is never wider than the
+  /// image, so every pixel column of a time series still gets at least one bucket's envelope.
+  /// Raise it with `width`.
+  std::size_t max_points = 2400;
   std::string gnuplot = "gnuplot";         ///< gnuplot executable (name on PATH or a path)
+  /// gnuplot processes at once (one per figure and format); 0: as many as cores. The images are
+  /// the same whatever the number: each process draws one file from its own script and data.
+  unsigned plot_jobs = 0;
   /// Actuation limits on the generalized force (N, N m): finite entries are drawn on the
   /// control-input panels, which are scaled to the applied force and these limits.
   std::array<double, 6> tau_min = Unlimited(-1.0), tau_max = Unlimited(1.0);
