@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -69,16 +71,15 @@ std::vector<scenario::VectorArchive::Field> Selection(const std::vector<std::str
 /// that is not six finite numbers, ends the run and is raised by Scenario.run.
 class PythonController final : public control::Controller {
  public:
-  explicit PythonController(py::function f) : f_(std::move(f)) {}
+  /// `telemetry`: names of the signals the callable returns with tau, logged as tel.<name>.
+  PythonController(py::function f, std::vector<std::string> telemetry)
+      : f_(std::move(f)), names_(std::move(telemetry)) {}
   ~PythonController() override {
     py::gil_scoped_acquire gil;
     f_ = py::function();
   }
   std::string_view type() const override { return "python"; }
-  const std::vector<std::string>& telemetry_names() const override {
-    static const std::vector<std::string> none;
-    return none;
-  }
+  const std::vector<std::string>& telemetry_names() const override { return names_; }
   std::unique_ptr<control::ControllerState> CreateState() const override {
     return std::make_unique<control::ControllerState>();
   }
@@ -89,7 +90,23 @@ class PythonController final : public control::Controller {
       for (int k = 0; k < 6; ++k) a.mutable_at(k) = v[k];
       return a;
     };
-    const py::object r = f_(in.t, vec(in.x->eta()), vec(in.x->nu), vec(in.ref->eta), vec(in.ref->nu));
+    const py::object result = f_(in.t, vec(in.x->eta()), vec(in.x->nu), vec(in.ref->eta), vec(in.ref->nu));
+    py::object r = result;
+    if (!names_.empty()) {
+      // (tau, values): the telemetry in the order of the names given to run().
+      if (!py::isinstance<py::tuple>(result) || py::len(result) != 2) {
+        throw py::value_error("a Python controller run with telemetry must return a pair (tau, values), got " +
+                              std::string(py::str(py::type::of(result))) + " at t = " + std::to_string(in.t) + " s");
+      }
+      const py::tuple pair = result.cast<py::tuple>();
+      r = pair[0];
+      const py::array_t<double, py::array::c_style | py::array::forcecast> v(pair[1]);
+      if (v.ndim() != 1 || static_cast<std::size_t>(v.size()) != names_.size()) {
+        throw py::value_error("a Python controller returned " + std::to_string(v.size()) + " telemetry values for " +
+                              std::to_string(names_.size()) + " names at t = " + std::to_string(in.t) + " s");
+      }
+      for (std::size_t k = 0; k < names_.size(); ++k) out->telemetry[k] = v.at(static_cast<py::ssize_t>(k));
+    }
     const py::array_t<double, py::array::c_style | py::array::forcecast> tau(r);
     if (tau.ndim() != 1 || tau.size() != 6) {
       throw py::value_error("a Python controller must return six numbers (tau: X, Y, Z, K, M, N), got an array of " +
@@ -107,17 +124,41 @@ class PythonController final : public control::Controller {
 
  private:
   py::function f_;
+  std::vector<std::string> names_;
 };
 
+/// The telemetry names of a Python controller: each a non-empty [A-Za-z0-9_.] name, no repeats.
+std::vector<std::string> TelemetryNames(const py::object& telemetry) {
+  std::vector<std::string> names;
+  if (telemetry.is_none()) return names;
+  if (py::isinstance<py::str>(telemetry)) throw py::type_error("telemetry must be a list of names, not one string");
+  for (const py::handle h : telemetry) {
+    if (!py::isinstance<py::str>(h)) throw py::type_error("telemetry names must be strings");
+    const std::string n = h.cast<std::string>();
+    const bool ok = !n.empty() && std::all_of(n.begin(), n.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+    });
+    if (!ok) throw py::value_error("telemetry name '" + n + "': use letters, digits, '_' and '.' only");
+    if (std::find(names.begin(), names.end(), n) != names.end()) {
+      throw py::value_error("telemetry name '" + n + "' is given twice");
+    }
+    names.push_back(n);
+  }
+  return names;
+}
+
 std::shared_ptr<Run> RunScenario(const scenario::Scenario& s, const py::object& controller,
-                                 std::optional<std::uint64_t> seed) {
+                                 std::optional<std::uint64_t> seed, const py::object& telemetry) {
   const bool python = !controller.is_none() && !py::isinstance<py::str>(controller) && !py::isinstance<py::int_>(controller);
   if (python && !PyCallable_Check(controller.ptr())) {
     throw py::type_error("controller must be an index, a name of the scenario's controllers, or a callable");
   }
+  if (!python && !telemetry.is_none()) {
+    throw py::value_error("telemetry names are for a Python controller; a scenario controller logs its own");
+  }
   const std::size_t i = python ? 0 : ControllerIndex(s, controller);
   std::shared_ptr<const control::Controller> py_controller;
-  if (python) py_controller = std::make_shared<PythonController>(controller.cast<py::function>());
+  if (python) py_controller = std::make_shared<PythonController>(controller.cast<py::function>(), TelemetryNames(telemetry));
   auto run = std::make_shared<Run>();
   {
     py::gil_scoped_release release;  // the simulation takes the GIL only to call a Python controller
@@ -230,10 +271,12 @@ PYBIND11_MODULE(_uvtrack, m) {
           },
           py::arg("values"), "A copy with the named numeric fields set (validated like a scenario file).")
       .def("run", &uvtrack::python::RunScenario, py::arg("controller") = py::none(), py::arg("seed") = py::none(),
+           py::arg("telemetry") = py::none(),
            "Simulates one controller: an index or a name of the scenario's controllers (default the first), or a "
            "Python callable f(t, eta, nu, eta_d, nu_d) -> tau driving the scenario's plant and reference in the "
            "loop of its first controller. With `seed`, the run is realized with that seed (plant perturbation, "
-           "current, sensor noise); without, the scenario's own seed.");
+           "current, sensor noise); without, the scenario's own seed. With `telemetry` (a list of names), the "
+           "callable returns (tau, values) and the values are logged as tel.<name> columns.");
 
   m.def(
       "run_campaign",

@@ -150,6 +150,38 @@ def test_a_python_controller_error_is_raised_by_run():
         s.run(3.5)
 
 
+def test_a_python_controller_logs_its_telemetry():
+    s = uvtrack.Scenario.load(DEFAULT, SHORT)
+    law = PositionPD()
+
+    def with_signals(t, eta, nu, eta_d, nu_d):
+        tau = law(t, eta, nu, eta_d, nu_d)
+        return tau, [eta_d[0] - eta[0], t]
+
+    r = s.run(with_signals, telemetry=["e_x", "clock"])
+    assert "tel.e_x" in r.log and "tel.clock" in r.log
+    # Logged at the control samples: the clock column holds the time of the sample the row holds.
+    t, clock = r.column("t"), r.column("tel.clock")
+    assert np.all(clock <= t + 1e-12) and clock[-1] == pytest.approx(t[-1], abs=0.02)
+    assert np.all(np.isfinite(r.column("tel.e_x")))
+    # The same law without telemetry gives the same motion.
+    plain = s.run(PositionPD())
+    assert np.array_equal(plain.column("x"), r.column("x"))
+
+    with pytest.raises(ValueError, match="pair"):
+        s.run(lambda *a: np.zeros(6), telemetry=["a"])
+    with pytest.raises(ValueError, match="2 telemetry values for 1 names"):
+        s.run(lambda *a: (np.zeros(6), [1.0, 2.0]), telemetry=["a"])
+    with pytest.raises(ValueError, match="given twice"):
+        s.run(lambda *a: (np.zeros(6), [1.0, 2.0]), telemetry=["a", "a"])
+    with pytest.raises(ValueError, match="letters, digits"):
+        s.run(lambda *a: (np.zeros(6), [1.0]), telemetry=["a b"])
+    with pytest.raises(TypeError, match="list of names"):
+        s.run(lambda *a: (np.zeros(6), [1.0]), telemetry="a")
+    with pytest.raises(ValueError, match="for a Python controller"):
+        s.run("pid", telemetry=["a"])
+
+
 def write_campaign(tmp_path, extra=""):
     f = tmp_path / "small.yaml"
     f.write_text(

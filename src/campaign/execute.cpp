@@ -17,6 +17,7 @@
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/output/csv.hpp"
+#include "uvtrack/output/staging.hpp"
 #include "uvtrack/scenario/runner.hpp"
 
 #ifndef UVTRACK_VERSION
@@ -170,9 +171,7 @@ std::optional<RunRecord> SimulateRun(const Plan& plan, std::size_t run_index, si
       const fs::path final_path = log_dir / ("run_" + std::to_string(key.index) + ".csv");
       const fs::path tmp = log_dir / ("run_" + std::to_string(key.index) + ".csv.tmp");
       output::WriteLogCsv(result->log, tmp);
-      std::error_code ec;
-      fs::rename(tmp, final_path, ec);
-      if (ec) throw WriteError("cannot rename " + tmp.string() + " to " + final_path.string() + ": " + ec.message());
+      output::MoveIntoPlace(tmp, final_path);
     }
   } catch (const WriteError&) {
     throw;
@@ -520,7 +519,7 @@ std::vector<std::size_t> KeepWorst(const Campaign& c, const Plan& plan, const fs
     setup.simulator->RunInto(setup.initial_state, setup.seed, &result);
     const fs::path tmp = dir / ("run_" + std::to_string(idx) + ".csv.tmp");
     output::WriteLogCsv(result.log, tmp);
-    fs::rename(tmp, dir / ("run_" + std::to_string(idx) + ".csv"));
+    output::MoveIntoPlace(tmp, dir / ("run_" + std::to_string(idx) + ".csv"));
   }
   return chosen;
 }

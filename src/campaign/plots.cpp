@@ -57,6 +57,17 @@ std::vector<fs::path> RunGnuplot(const fs::path& dir, const std::string& base) {
   return {png, svg};
 }
 
+/// "kp[0] = 30, fraction = 0.1": each grid value with its key path's last part (the full paths
+/// are in summary.md); empty without grid parameters.
+std::string GridLabel(const Group& g) {
+  std::string label;
+  for (const auto& [path, v] : g.grid_values) {
+    const std::string shown = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+    label += (label.empty() ? "" : ", ") + shown + " = " + FormatNumber(v, 4);
+  }
+  return label;
+}
+
 }  // namespace
 
 std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary& s, const std::string& metric) {
@@ -70,12 +81,7 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
     auto it = std::find(rows.begin(), rows.end(), key);
     if (it == rows.end()) it = rows.insert(rows.end(), key);
     const auto r = static_cast<std::size_t>(it - rows.begin());
-    std::string label;
-    // The key path's last part (kp[0], fraction): the full paths are in summary.md.
-    for (const auto& [path, v] : g.grid_values) {
-      const std::string shown = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
-      label += (label.empty() ? "" : ", ") + shown + " = " + FormatNumber(v, 4);
-    }
+    const std::string label = GridLabel(g);
     columns.emplace(g.grid_index, label.empty() ? std::string("all runs") : label);
     for (const auto& m : g.metrics) {
       if (m.name == metric) {
@@ -156,10 +162,8 @@ std::vector<fs::path> WriteDistributionPlot(const fs::path& out_dir, const Summa
     for (const auto& m : g.metrics) {
       if (m.name != metric || m.values.empty()) continue;
       std::string label = g.controller + " / " + g.vehicle;
-      for (const auto& [path, v] : g.grid_values) {
-        const std::string shown = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
-        label += ", " + shown + " = " + FormatNumber(v, 4);
-      }
+      const std::string grid = GridLabel(g);
+      if (!grid.empty()) label += ", " + grid;
       label += " (n = " + std::to_string(m.values.size()) + ")";
       longest = std::max(longest, label.size());
       boxes.push_back({label, &m.values});

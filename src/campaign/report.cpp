@@ -64,7 +64,7 @@ std::vector<std::string> SplitComma(const std::string& s) {
 void WriteWhole(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   output::WriteTextFile(tmp, text);
-  fs::rename(tmp, path);
+  output::MoveIntoPlace(tmp, path);
 }
 
 }  // namespace
@@ -314,7 +314,7 @@ void WriteHtmlReport(const fs::path& out_dir, const Summary& s, bool plots) {
   html.source_name = "summary.md";
   const fs::path tmp = out_dir / "report.html.tmp";
   output::WriteHtmlReport(tmp, md, html);
-  fs::rename(tmp, out_dir / "report.html");
+  output::MoveIntoPlace(tmp, out_dir / "report.html");
 }
 
 void WriteSummaryFiles(const fs::path& out_dir, const Summary& s) {

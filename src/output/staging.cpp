@@ -111,4 +111,10 @@ void WriteTextFile(const fs::path& path, const std::string& text) {
   if (!out) throw WriteError("failed writing " + path.string() + ": " + std::strerror(errno) + " (disk full?)");
 }
 
+void MoveIntoPlace(const fs::path& tmp, const fs::path& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw WriteError("cannot move " + tmp.string() + " into place as " + path.string() + ": " + ec.message());
+}
+
 }  // namespace uvtrack::output

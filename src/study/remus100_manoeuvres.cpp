@@ -69,6 +69,16 @@ const std::vector<Vehicle>& Vehicles() {
   return v;
 }
 
+/// The root of `excess` (positive below it, negative above) in [a, b], by 100 bisections.
+template <class F>
+double Bisect(const F& excess, double a, double b) {
+  for (int i = 0; i < 100; ++i) {
+    const double m = 0.5 * (a + b);
+    (excess(m) > 0.0 ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
 /// Root of the surge balance thrust(U) = drag(U) by bisection on [0.5, 4] m/s, from the published
 /// formulas (not from uvtrack's model code).
 double BalanceSpeed(const Vehicle& v) {
@@ -78,12 +88,7 @@ double BalanceSpeed(const Vehicle& v) {
     return (1.0 - kTdeduct) * kRho * std::pow(kDp, 4) * (kKT0 * kNmax * kNmax + slope * (kWake * U / kDp) * kNmax);
   };
   auto drag = [&](double U) { return kSurgeDrag * U * U + kD11 * (v.fade ? std::exp(-3.0 * U) : 1.0) * U; };
-  double a = 0.5, b = 4.0;
-  for (int i = 0; i < 100; ++i) {
-    const double m = 0.5 * (a + b);
-    (thrust(m) - drag(m) > 0.0 ? a : b) = m;
-  }
-  return 0.5 * (a + b);
+  return Bisect([&](double U) { return thrust(U) - drag(U); }, 0.5, 4.0);
 }
 
 /// Root of the remus100_fins surge balance at the propeller speed n (rev/s), fins at zero:
@@ -95,12 +100,7 @@ double BalanceSpeedAtRpm(double n) {
     const double thrust = (1.0 - kTdeduct) * kRho * std::pow(kDp, 4) * (kKT0 * n * n + slope * (kWake * U / kDp) * n);
     return thrust - (kSurgeDrag * U * U + kD11 * std::exp(-3.0 * U) * U);
   };
-  double a = 0.01, b = 4.0;
-  for (int i = 0; i < 100; ++i) {
-    const double m = 0.5 * (a + b);
-    (excess(m) > 0.0 ? a : b) = m;
-  }
-  return 0.5 * (a + b);
+  return Bisect(excess, 0.01, 4.0);
 }
 
 /// Mean of a log column over the last `window` seconds.

@@ -38,7 +38,11 @@ class StagedDirectory {
   bool committed_ = false;
 };
 
-/// Writes `text` to `path` (binary, exact bytes); throws uvtrack::Error on failure.
+/// Writes `text` to `path` (binary, exact bytes); throws uvtrack::WriteError on failure.
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+
+/// Renames the complete file `tmp` onto `path` (replacing it: a reader sees the old file or the
+/// new one, never a part); throws uvtrack::WriteError on failure.
+void MoveIntoPlace(const std::filesystem::path& tmp, const std::filesystem::path& path);
 
 }  // namespace uvtrack::output
