@@ -276,13 +276,18 @@ int RunCampaignCommandMpi(const CampaignCommand& cmd, bool quiet) {
               << "\n";
   }
   MpiRemoteWorkers remote(mpi.size());
+  int exit_code = 0;
   try {
     // One rank per core is the MPI convention: rank 0 simulates with one thread unless --threads says more.
-    return ExecuteCampaign(*c, *plan, cmd, quiet, &remote, 1);
+    exit_code = ExecuteCampaign(*c, *plan, cmd, quiet, &remote, 1);
   } catch (...) {
     remote.Drain();
     throw;
   }
+  // Also when ExecuteCampaign returned before Execute ran (a signal right after the start): no
+  // rank may be left waiting for work while this one finalizes.
+  remote.Drain();
+  return exit_code;
 }
 
 #endif
