@@ -15,9 +15,11 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
@@ -42,7 +44,9 @@ int EnvInt(const char* name) {
 }  // namespace
 
 LaunchInfo MpiLaunch() {
-  for (const auto& [rank, size] : {std::pair{"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, std::pair{"PMI_RANK", "PMI_SIZE"}}) {
+  const std::pair<const char*, const char*> launchers[] = {{"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"},
+                                                          {"PMI_RANK", "PMI_SIZE"}};
+  for (const auto& [rank, size] : launchers) {
     const int r = EnvInt(rank), n = EnvInt(size);
     if (r >= 0 && n > 0) return {r, n};
   }
@@ -162,7 +166,8 @@ class MpiRemoteWorkers final : public campaign::RemoteWorkers {
           throw Error("rank " + std::to_string(src) + ": " + bytes);
         default:
           Reply(src, std::nullopt);
-          throw Error("rank " + std::to_string(src) + " sent an unknown message (tag " + std::to_string(st.MPI_TAG) + ")");
+          throw Error("rank " + std::to_string(src) + " sent an unknown message (tag " + std::to_string(st.MPI_TAG) +
+                      ")");
       }
     }
   }
@@ -192,7 +197,8 @@ class MpiRemoteWorkers final : public campaign::RemoteWorkers {
 
 /// A rank > 0: one run at a time, each taken from rank 0.
 void Serve(const campaign::Plan& plan, const CampaignCommand& cmd) {
-  const std::filesystem::path log_dir = cmd.keep_logs ? std::filesystem::path(cmd.out_dir) / "logs" : std::filesystem::path();
+  namespace fs = std::filesystem;
+  const fs::path log_dir = cmd.keep_logs ? fs::path(cmd.out_dir) / "logs" : fs::path();
   sim::RunResult scratch;
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kTagHello, MPI_COMM_WORLD);
   for (;;) {
@@ -200,8 +206,11 @@ void Serve(const campaign::Plan& plan, const CampaignCommand& cmd) {
     MPI_Recv(&job, 1, MPI_INT64_T, 0, kTagJob, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (job < 0) return;
     try {
-      if (static_cast<std::uint64_t>(job) >= plan.runs.size()) throw Error("rank 0 sent run " + std::to_string(job) + " of " + std::to_string(plan.runs.size()));
-      const std::optional<campaign::RunRecord> rec = campaign::SimulateRun(plan, static_cast<std::size_t>(job), &scratch, log_dir);
+      if (static_cast<std::uint64_t>(job) >= plan.runs.size()) {
+        throw Error("rank 0 sent run " + std::to_string(job) + " of " + std::to_string(plan.runs.size()));
+      }
+      const std::optional<campaign::RunRecord> rec =
+          campaign::SimulateRun(plan, static_cast<std::size_t>(job), &scratch, log_dir);
       if (!rec) {
         MPI_Send(nullptr, 0, MPI_BYTE, 0, kTagCancelled, MPI_COMM_WORLD);
         continue;

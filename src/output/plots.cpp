@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -12,12 +13,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <numbers>
 #include <set>
 #include <thread>
-#include <atomic>
-#include <exception>
 
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/common/format.hpp"
@@ -1106,7 +1106,8 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
       case Figure::kPathXy:
       case Figure::kPathXz: {
         const auto refs = DistinctReferences(runs, kRefPosition);
-        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs), &queue, &images);
+        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs), &queue,
+               &images);
         break;
       }
       case Figure::kPositionErrors: {

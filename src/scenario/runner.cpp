@@ -16,9 +16,9 @@
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/html_report.hpp"
 #include "uvtrack/output/json.hpp"
-#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/plot_thinning.hpp"
 #include "uvtrack/output/plots.hpp"
+#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
 
