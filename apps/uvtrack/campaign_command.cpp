@@ -3,12 +3,11 @@
 #include "campaign_command.hpp"
 
 #include <signal.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "uvtrack/campaign/campaign.hpp"
 #include "uvtrack/common/cancel.hpp"
@@ -20,8 +19,6 @@
 namespace uvtrack::cli {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// Progress on stderr (output::ProgressLine): runs done/total, the rate of this session, the ETA
 /// and the failures so far; always a last line.
@@ -54,19 +51,18 @@ void MaybePlot(const std::string& out_dir, const campaign::Summary& s, bool plot
     std::cerr << "warning: gnuplot (with pngcairo) not found: no robustness or distribution plot\n";
     return;
   }
-  try {
-    campaign::WriteRobustnessPlot(out_dir, s, s.report_metrics.front());
-  } catch (const WriteError&) {
-    throw;  // a full disk is never a warning (docs/outputs.md, "Output integrity")
-  } catch (const Error& e) {
-    std::cerr << "warning: no robustness plot: " << e.what() << "\n";
-  }
-  try {
-    campaign::WriteDistributionPlot(out_dir, s, s.report_metrics.front());
-  } catch (const WriteError&) {
-    throw;  // a full disk is never a warning (docs/outputs.md, "Output integrity")
-  } catch (const Error& e) {
-    std::cerr << "warning: no distribution plot: " << e.what() << "\n";
+  using Writer = std::vector<std::filesystem::path> (*)(const std::filesystem::path&, const campaign::Summary&,
+                                                        const std::string&);
+  const std::pair<const char*, Writer> figures[] = {{"robustness", &campaign::WriteRobustnessPlot},
+                                                    {"distribution", &campaign::WriteDistributionPlot}};
+  for (const auto& [name, write] : figures) {
+    try {
+      write(out_dir, s, s.report_metrics.front());
+    } catch (const WriteError&) {
+      throw;  // a full disk is never a warning (docs/outputs.md, "Output integrity")
+    } catch (const Error& e) {
+      std::cerr << "warning: no " << name << " plot: " << e.what() << "\n";
+    }
   }
 }
 

@@ -57,6 +57,21 @@ std::vector<fs::path> RunGnuplot(const fs::path& dir, const std::string& base) {
   return {png, svg};
 }
 
+/// The start of a figure's script: what it draws, then the PNG terminal and output.
+std::string ScriptHead(const std::string& what, int width, int height, const std::string& base) {
+  return "# " + what + "\n# written by uvtrack campaign / campaign-report (src/campaign/plots.cpp)\n" +
+         "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) +
+         " noenhanced font 'Sans,10'\nset output " + GpString(base + ".png") + "\n";
+}
+
+/// The end of a figure's script: the PNG closed, the same figure again as SVG (inlined by
+/// report.html, docs/reports.md).
+std::string SvgTail(int width, int height, const std::string& base) {
+  return "unset output\nset terminal svg size " + std::to_string(width) + "," + std::to_string(height) +
+         " noenhanced font 'Sans,10' background '#ffffff'\nset output " + GpString(base + ".svg") +
+         "\nreplot\nunset output\n";
+}
+
 /// "kp[0] = 30, fraction = 0.1": each grid value with its key path's last part (the full paths
 /// are in summary.md); empty without grid parameters.
 std::string GridLabel(const Group& g) {
@@ -124,10 +139,8 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
   const int width = static_cast<int>(std::min<std::size_t>(2400, 300 + 170 * nc + 7 * longest));
   const int height = static_cast<int>(std::min<std::size_t>(2400, 220 + 46 * nr));
   std::ostringstream gp;
-  gp << "# " << s.name << ": mean " << metric << " per controller x scenario (rows) and grid point (columns)\n";
-  gp << "# written by uvtrack campaign / campaign-report (src/campaign/plots.cpp)\n";
-  gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font 'Sans,10'\n";
-  gp << "set output " << GpString(base + ".png") << "\n";
+  gp << ScriptHead(s.name + ": mean " + metric + " per controller x scenario (rows) and grid point (columns)", width,
+                   height, base);
   gp << "set title " << GpString(s.name + ": mean " + metric + (unit.empty() ? "" : " (" + unit + ")")) << "\n";
   gp << "unset key\nset palette rgb 33,13,10\n";
   gp << "set xrange [-0.5:" << nc - 0.5 << "]\nset yrange [" << nr - 0.5 << ":-0.5]\n";
@@ -141,10 +154,7 @@ std::vector<fs::path> WriteRobustnessPlot(const fs::path& out_dir, const Summary
   gp << "set style fill solid 1.0 noborder\n";
   gp << "plot " << GpString(base + ".dat")
      << " using 1:2:(0.5):(0.5):3 with boxxyerror fillcolor palette, '' using 1:2:(sprintf('%.3g', $3)) with labels\n";
-  gp << "unset output\n";
-  // The same figure as SVG (inlined by report.html, docs/reports.md).
-  gp << "set terminal svg size " << width << "," << height << " noenhanced font 'Sans,10' background '#ffffff'\n";
-  gp << "set output " << GpString(base + ".svg") << "\nreplot\nunset output\n";
+  gp << SvgTail(width, height, base);
   output::WriteTextFile(dir / (base + ".gp"), gp.str());
   return RunGnuplot(dir, base);
 }
@@ -187,10 +197,8 @@ std::vector<fs::path> WriteDistributionPlot(const fs::path& out_dir, const Summa
   const int width = static_cast<int>(std::min<std::size_t>(2400, 360 + 70 * nb));
   const int height = static_cast<int>(std::min<std::size_t>(1600, 380 + 7 * longest));
   std::ostringstream gp;
-  gp << "# " << s.name << ": distribution of " << metric << " per controller x scenario x grid point\n";
-  gp << "# written by uvtrack campaign / campaign-report (src/campaign/plots.cpp)\n";
-  gp << "set terminal pngcairo size " << width << "," << height << " noenhanced font 'Sans,10'\n";
-  gp << "set output " << GpString(base + ".png") << "\n";
+  gp << ScriptHead(s.name + ": distribution of " + metric + " per controller x scenario x grid point", width, height,
+                   base);
   gp << "set title " << GpString(s.name + ": " + metric + (unit.empty() ? "" : " (" + unit + ")") +
                                  " per group; box: quartiles, line: median, whiskers: 1.5 IQR") << "\n";
   gp << "unset key\nset grid ytics\n";
@@ -205,9 +213,7 @@ std::vector<fs::path> WriteDistributionPlot(const fs::path& out_dir, const Summa
   // One box per data block, at x = its index (the labels are the xtics above).
   gp << "plot for [b=0:" << nb - 1 << "] " << GpString(base + ".dat")
      << " index b using (b):1:(0.5) with boxplot lc rgb '#3060a0'\n";
-  gp << "unset output\n";
-  gp << "set terminal svg size " << width << "," << height << " noenhanced font 'Sans,10' background '#ffffff'\n";
-  gp << "set output " << GpString(base + ".svg") << "\nreplot\nunset output\n";
+  gp << SvgTail(width, height, base);
   output::WriteTextFile(dir / (base + ".gp"), gp.str());
   return RunGnuplot(dir, base);
 }
