@@ -25,6 +25,7 @@
 #include "uvtrack/estimation/cross_validation.hpp"
 #include "uvtrack/output/csv.hpp"
 #include "uvtrack/output/json.hpp"
+#include "uvtrack/output/progress.hpp"
 #include "uvtrack/output/staging.hpp"
 #include "uvtrack/output/table.hpp"
 #include "uvtrack/model/dynamics.hpp"
@@ -240,7 +241,9 @@ int Reproduce(const std::string& name, const std::string& out_dir, bool list, bo
               bool fail_on_check) {
   if (list) {
     for (const auto& s : study::ListStudies()) {
-      std::cout << std::left << std::setw(24) << s.name << s.description << "\n" << std::string(24, ' ') << s.paper << "\n";
+      std::cout << std::left << std::setw(24) << s.name << s.description << "\n" << std::string(24, ' ') << s.paper
+                << "\n" << std::string(24, ' ') << s.planned_runs << " simulations, "
+                << output::DurationText(s.planned_simulated_s) << " simulated\n";
     }
     return 0;
   }

@@ -41,47 +41,55 @@ const std::vector<Entry>& Registry() {
       {{"underactuated-ntsmc",
         "Jiang, Guo, Yu (2018), 3-D trajectory tracking of an underactuated AUV: backstepping virtual velocities + "
         "adaptive non-singular terminal SMC (seed 003)",
-        "seed 003: spiral (eq. 34) and cosine (eq. 35) cases of seed3_auv, tanh vs sign, seed sweep"},
+        "seed 003: spiral (eq. 34) and cosine (eq. 35) cases of seed3_auv, tanh vs sign, seed sweep",
+        33, 7350.0},
        internal::RunUnderactuatedNtsmc},
       {{"jhu-ambc",
         "McFarland, Whitcomb, adaptive model-based control of the JHU ROV in the presence of unmodeled thruster "
         "dynamics (seed 000)",
-        "seed 000: AMBC drift with thrust reversals, two-step AMBC, AMBC vs PDC (Fig. 4), cross-validation (Fig. 5)"},
+        "seed 000: AMBC drift with thrust reversals, two-step AMBC, AMBC vs PDC (Fig. 4), cross-validation (Fig. 5)",
+        67, 302400.0},
        internal::RunJhuAmbc},
       {{"adaptive-backstepping",
         "Rezazadegan, Shojaei (2013), An adaptive control scheme for 6-DOF control of an AUV using saturation "
         "functions (seed 004)",
-        "seed 004: virtual-vehicle reference (line, then helix), adaptive backstepping with tanh and projection vs without tanh"},
+        "seed 004: virtual-vehicle reference (line, then helix), adaptive backstepping with tanh and projection vs without tanh",
+        8, 4800.0},
        internal::RunAdaptiveBackstepping},
       {{"state-transform-mpc",
         "Hong, Yang, Li, Xu, Xia, Xu (2024), State-Transform MPC-SMC-based trajectory tracking control of a cross-rudder "
         "AUV carrying out underwater searching tasks (seed 001)",
         "seed 001: robustness (57) under (56) in two readings, transform test (58), line and sine dives (59), search "
-        "(60); proposed vs MPC-SMC vs MPC, optimization time, observer bound, every QP re-solved by Ipopt and SLSQP"},
+        "(60); proposed vs MPC-SMC vs MPC, optimization time, observer bound, every QP re-solved by Ipopt and SLSQP",
+        72, 3600.0},
        internal::RunStateTransformMpc},
       {{"inner-outer-atsmc",
         "Tabatabaee-Nasab, Moosavian (2024), Tracking control of underwater vehicles based on adaptive nonlinear robust "
         "inner/outer loop approach (seed 002)",
         "seed 002: SLSQP-tuned outer PID with FL, SMC and adaptive integral terminal SMC inner loops; four starts, "
-        "disturbance (40) under five readings, held-out seeds"},
+        "disturbance (40) under five readings, held-out seeds",
+        30, 3360.0},
        internal::RunInnerOuterAtsmc},
       {{"remus100-manoeuvres",
         "REMUS 100 manoeuvring tests on Fossen's model (PVS remus100.py) with the speed calibration of Allen, Vorus, "
         "Prestero (2000)",
         "issue 11: steady speed, turning circle, horizontal and vertical zig-zags on remus100, remus100_full and "
-        "remus100_fins (propeller and fins through the allocation)"},
+        "remus100_fins (propeller and fins through the allocation)",
+        31, 4530.0},
        internal::RunRemus100Manoeuvres},
       {{"remus100-faults",
         "Fault injection on the REMUS 100 with propeller and fins (Fossen's reference model) and the BlueROV2 Heavy",
         "issue 11: which controllers (torpedo autopilot, seed-003 NTSMC, seed-004 adaptive backstepping) keep "
         "tracking a helix under stuck or weakened fins, a weakened propeller, a position dropout, a heading bias; a "
-        "failed BlueROV2 thruster"},
+        "failed BlueROV2 thruster",
+        30, 8400.0},
        internal::RunRemus100Faults},
       {{"remus100-real-actuators",
         "The seed-003, 004, 001 and 002 controllers on the REMUS 100 with Fossen's propeller and fins (PVS "
         "remus100.py) against the same hull with a generalized force",
         "issue 11: the papers' trajectories (seeds 003, 004 scaled to REMUS speed) and REMUS scenarios, and a "
-        "lawnmower survey, on remus100, remus100_full and remus100_fins: tracking, allocation residual, saturation"},
+        "lawnmower survey, on remus100, remus100_full and remus100_fins: tracking, allocation residual, saturation",
+        54, 12600.0},
        internal::RunRemus100RealActuators},
   };
   return entries;
@@ -159,6 +167,8 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   ctx.options = &options;
   ctx.study = name;
   internal::StudyProgress progress;
+  progress.planned_runs = entry->info.planned_runs;
+  progress.planned_simulated_s = entry->info.planned_simulated_s;
   ctx.progress = &progress;
   const auto t0 = std::chrono::steady_clock::now();
   internal::StudyContent content;
@@ -179,6 +189,8 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   out.runs = content.runs;
   out.diverged_runs = content.diverged_runs;
   out.wall_seconds = wall;
+  out.simulations = progress.runs;
+  out.simulated_seconds = progress.started_s;
 
   output::Json j = output::Json::Object();
   j.Set("study", name);

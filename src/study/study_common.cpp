@@ -1,7 +1,10 @@
 #include "study/study_internal.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
+#include <string>
 
 #include "uvtrack/common/cancel.hpp"
 #include "uvtrack/common/error.hpp"
@@ -40,23 +43,44 @@ void CountRuns(const CaseRuns& c, StudyContent* out) {
 
 namespace {
 
-/// One run of a study: the progress line before it ("  STUDY: run 13 (2 failed so far, 1 min 05 s):
-/// LABEL"), the simulation's own progress when it takes more than 2 s, and the count after it.
+/// The study-wide part of a run's progress line: "run 13 of 54 (2 failed so far, 1 min 05 s, 35 % of
+/// the simulated time done, ETA 2 min 10 s)". The ETA assumes the remaining simulated seconds go at
+/// the rate of those done so far (none before the first run ends: "ETA ?").
+std::string StudyProgressText(const StudyProgress& p) {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - p.start).count();
+  std::string s = "run " + std::to_string(p.runs);
+  if (p.planned_runs > 0) s += " of " + std::to_string(p.planned_runs);
+  s += " (" + std::to_string(p.failed) + " failed so far, " + output::DurationText(wall);
+  if (p.planned_simulated_s > 0.0) {
+    const double done = std::min(1.0, p.simulated_s / p.planned_simulated_s);
+    s += ", " + std::to_string(static_cast<int>(std::floor(100.0 * done))) + " % of the simulated time done, " +
+         output::EtaText(std::max(0.0, p.planned_simulated_s - p.simulated_s),
+                         wall > 0.0 && p.simulated_s > 0.0 ? p.simulated_s / wall : 0.0);
+  }
+  return s + ")";
+}
+
+/// One run of a study: the progress line before it ("  STUDY: run 13 of 54 (...): LABEL"), the
+/// simulation's own progress when it takes more than 2 s, and the count after it.
 sim::RunResult CountedRun(const StudyContext& ctx, const scenario::RunSetup& setup, const std::string& label) {
   std::ostream* os = ctx.options != nullptr ? ctx.options->progress : nullptr;
   StudyProgress* p = ctx.progress;
-  if (p != nullptr) ++p->runs;
+  const double duration = setup.simulator->config().duration;
+  if (p != nullptr) {
+    ++p->runs;
+    p->started_s += duration;
+  }
   if (os != nullptr) {
     *os << "  " << ctx.study << ": ";
-    if (p != nullptr) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - p->start).count();
-      *os << "run " << p->runs << " (" << p->failed << " failed so far, " << output::DurationText(wall) << "): ";
-    }
+    if (p != nullptr) *os << StudyProgressText(*p) << ": ";
     *os << label << "\n" << std::flush;
   }
-  sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed,
-                                          output::SimulationProgress(os, label, setup.simulator->config().duration));
-  if (p != nullptr && r.status != sim::RunStatus::kReachedEnd) ++p->failed;
+  sim::RunResult r =
+      setup.simulator->Run(setup.initial_state, setup.seed, output::SimulationProgress(os, label, duration));
+  if (p != nullptr) {
+    p->simulated_s += duration;
+    if (r.status != sim::RunStatus::kReachedEnd) ++p->failed;
+  }
   return r;
 }
 

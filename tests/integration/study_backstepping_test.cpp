@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -21,6 +22,7 @@ TEST(StudyBackstepping, RunsAndTheDesignPropertiesHold) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("adaptive-backstepping", out, opt);
+  testing::ExpectPlanMatches(o);
   EXPECT_EQ(o.diverged_runs, 0u);
   for (const char* name : {"tracking_errors_converge", "estimates_settle_inside_box", "inputs_bounded"}) {
     ASSERT_NE(o.Find(name), nullptr) << name;

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -21,6 +22,7 @@ TEST(StudyFaults, RunsEveryCaseAndEvaluatesEveryCheck) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("remus100-faults", out, opt);
+  testing::ExpectPlanMatches(o);
   for (const char* name : {"fault_free_tracks_autopilot_los", "fault_free_tracks_ntsmc", "fault_free_tracks_backstepping",
                            "rudder_stuck_neutral_loses_the_helix", "propeller_half_holds_speed",
                            "position_dropout_recovers"}) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/scenario/scenario.hpp"
 #include "uvtrack/scenario/vector_archive.hpp"
 #include "uvtrack/study/study.hpp"
@@ -25,6 +26,7 @@ TEST(StudyInnerOuterAtsmc, RunsEveryCaseReportsEveryReadingAndWritesARunnableTun
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("inner-outer-atsmc", out, opt);
+  testing::ExpectPlanMatches(o);
   EXPECT_EQ(o.runs, 30u);  // 4 starts x 3 laws + 5 readings x 3 laws + the diagnostic case (tuning evaluations not counted)
   EXPECT_EQ(o.diverged_runs, 0u);
   ASSERT_EQ(o.checks.size(), 7u);

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -22,6 +23,7 @@ TEST(StudyJhu, RunsAndWritesACompleteReport) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("jhu-ambc", out, opt);
+  testing::ExpectPlanMatches(o);
 
   for (const char* name : {"ambc_drift_with_reversals", "ambc_stable_without_reversals", "two_step_gravity_error",
                            "two_step_dynamic_error", "position_mne_ratio", "velocity_mne_ratio",

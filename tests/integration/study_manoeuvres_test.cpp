@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -22,6 +23,7 @@ TEST(StudyManoeuvres, RunsOnTheThreeModelsAndTheTestsAreComplete) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("remus100-manoeuvres", out, opt);
+  testing::ExpectPlanMatches(o);
   EXPECT_EQ(o.diverged_runs, 0u);
   for (const char* name :
        {"steady_speed_at_1525_rpm", "steady_speed_matches_force_balance", "speed_against_rpm_matches_force_balance",

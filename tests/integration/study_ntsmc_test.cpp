@@ -9,6 +9,7 @@
 #include <map>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/common/error.hpp"
 #include "uvtrack/study/study.hpp"
 
@@ -23,6 +24,7 @@ TEST(StudyNtsmc, RunsAndWritesACompleteReport) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("underactuated-ntsmc", out, opt);
+  testing::ExpectPlanMatches(o);
 
   // The named checks of issue 4, each with a criterion and a finite value of ours.
   for (const char* name : {"spiral_convergence_time", "spiral_steady_error", "cosine_convergence_time",

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -30,6 +31,7 @@ TEST(StudyRealActuators, RunsEveryCaseOnEveryArmAndEvaluatesTheChecks) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("remus100-real-actuators", out, opt);
+  testing::ExpectPlanMatches(o);
   // 7 cases: spiral, cosine (2 controllers x 3 arms), virtual_vehicle (1 x 3), helix_current (3 x 3),
   // stmpc_line, inner_outer_helix (3 x 4), survey (2 x 3).
   EXPECT_EQ(o.runs, 54u);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "test_utilities/cli_runner.hpp"
+#include "test_utilities/study_plan.hpp"
 #include "uvtrack/study/study.hpp"
 
 namespace uvtrack {
@@ -22,6 +23,7 @@ TEST(StudyStateTransformMpc, RunsEveryCaseAndTheSolverCrossCheckHolds) {
   study::StudyOptions opt;
   opt.plots = false;
   const study::StudyOutcome o = study::Reproduce("state-transform-mpc", out, opt);
+  testing::ExpectPlanMatches(o);
   EXPECT_EQ(o.runs, 72u);  // 6 cases x 3 controllers x 4 readings of the MPC-SMC interface
   // Some runs of the held-command readings diverge (the limit cycles of docs/studies/state-transform-mpc.md
   // §5): a result the report carries, not a failure of the study.

@@ -11,6 +11,7 @@
 // evaluated; a failing check is a result, reported as such.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <ostream>
@@ -36,6 +37,12 @@ struct StudyInfo {
   std::string name;         ///< e.g. "underactuated-ntsmc"
   std::string paper;        ///< citation of the seed paper
   std::string description;  ///< one line
+  /// The simulations the study starts (every case, reading and sweep run; the tuner's evaluations
+  /// are not among them) and their simulated seconds, summed over the scenarios' durations: the
+  /// study-wide total and ETA of `reproduce`'s progress lines. Each study's integration test checks
+  /// both against a real run (StudyOutcome::simulations, simulated_seconds).
+  std::size_t planned_runs = 0;
+  double planned_simulated_s = 0.0;
 };
 
 struct StudyOptions {
@@ -50,6 +57,8 @@ struct StudyOutcome {
   std::size_t runs = 0;            ///< simulated runs
   std::size_t diverged_runs = 0;   ///< runs that stopped with status diverged
   double wall_seconds = 0.0;
+  std::size_t simulations = 0;     ///< simulations started (the progress count; >= runs of the cases)
+  double simulated_seconds = 0.0;  ///< their planned durations, summed
   std::size_t passed() const;
   /// The check called `name`, or nullptr.
   const Check* Find(const std::string& name) const;
