@@ -17,6 +17,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <map>
 #include <thread>
 
 #include "uvtrack/common/error.hpp"
@@ -253,6 +254,36 @@ struct Curve {
   std::string file;  // gnuplot expression of the data file
 };
 
+// The column names of every data file written for the figures, by the file's script expression
+// ('plotdata/run1_velocities.dat'). The scripts address the columns by number (`using 1:5`):
+// gnuplot 5.4 reads that about twice as fast as by name (`using 't':'u'`), with the same image
+// (benchmarks/README.md). The files keep their header row for people (`set datafile
+// columnheaders` in every script skips it).
+class DataColumns {
+ public:
+  void Add(std::string file, std::vector<std::string> names) { files_[std::move(file)] = std::move(names); }
+
+  // "using 1:5", or "using 1:(column(5)*deg)" with `degrees` (the last column, in radians, drawn
+  // in degrees). Throws when the file was not written or lacks a column: a script is never
+  // written against data it does not have.
+  std::string Using(const std::string& file, const std::vector<std::string>& columns, bool degrees = false) const {
+    const auto it = files_.find(file);
+    if (it == files_.end()) throw Error("internal: no plot data file " + file);
+    std::string s = "using ";
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const auto at = std::find(it->second.begin(), it->second.end(), columns[i]);
+      if (at == it->second.end()) throw Error("internal: plot data file " + file + " has no column " + columns[i]);
+      const std::string n = std::to_string(at - it->second.begin() + 1);
+      if (i) s += ':';
+      s += degrees && i + 1 == columns.size() ? "(column(" + n + ")*deg)" : n;
+    }
+    return s;
+  }
+
+ private:
+  std::map<std::string, std::vector<std::string>> files_;
+};
+
 std::string PlotCommand(const char* cmd, const std::vector<Curve>& curves) {
   std::string s = "  " + std::string(cmd) + " ";
   for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -284,6 +315,7 @@ std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels
   const int rows = (n + cols - 1) / cols;
   std::string s;
   s += "  reset\n";
+  s += "  set datafile columnheaders\n";
   s += "  set grid\n";
   s += "  set key top right opaque box samplen 3 font ',9'\n";
   s += "  set offsets 0, 0, graph 0.05, graph 0.05\n";  // keep curves at a limit off the frame
@@ -475,8 +507,9 @@ std::vector<std::string> Prefixed(std::string_view prefix, const std::array<std:
   return v;
 }
 
-std::string PathBody(const PlotOptions& o, Figure f, const std::vector<Run>& runs, const std::vector<bool>& refs) {
-  std::string s = "  reset\n  set grid\n  set key outside right top box\n";
+std::string PathBody(const PlotOptions& o, Figure f, const std::vector<Run>& runs, const std::vector<bool>& refs,
+                     const DataColumns& data) {
+  std::string s = "  reset\n  set datafile columnheaders\n  set grid\n  set key outside right top box\n";
   std::string x, y, z;  // gnuplot using columns
   std::vector<Curve> curves;
   if (f == Figure::kPath3d) {
@@ -492,22 +525,23 @@ std::string PathBody(const PlotOptions& o, Figure f, const std::vector<Run>& run
     s += "  set title " + Gp(FigureTitle(o, "path, vertical projection (depth down)")) + " noenhanced\n";
     s += "  set xlabel 'North x (m)'\n  set ylabel 'Depth z (m, down)'\n  set yrange [*:*] reverse\n";
   }
-  auto using_cols = [&](const std::string& p) {
-    if (f == Figure::kPath3d) return "using '" + p + "y':'" + p + "x':'" + p + "z'";
-    if (f == Figure::kPathXy) return "using '" + p + "y':'" + p + "x'";
-    return "using '" + p + "x':'" + p + "z'";
+  auto using_cols = [&](const std::string& file, const std::string& p) {
+    if (f == Figure::kPath3d) return data.Using(file, {p + "y", p + "x", p + "z"});
+    if (f == Figure::kPathXy) return data.Using(file, {p + "y", p + "x"});
+    return data.Using(file, {p + "x", p + "z"});
   };
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const std::string file = DataFile(runs[k], "path");
     const std::string ls = std::to_string(Style(k));
-    curves.push_back({using_cols("") + " with lines lt " + ls + " " + Title(runs[k].label), file});
-    curves.push_back({using_cols("") + " every ::0::0 with points lt " + ls + " pt 7 ps 1.2 notitle", file});
+    curves.push_back({using_cols(file, "") + " with lines lt " + ls + " " + Title(runs[k].label), file});
+    curves.push_back({using_cols(file, "") + " every ::0::0 with points lt " + ls + " pt 7 ps 1.2 notitle", file});
   }
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (!refs[k]) continue;
-    curves.push_back({using_cols("ref.") + " with lines " + std::string(kReferenceStyle) + " " +
+    const std::string file = DataFile(runs[k], "path");
+    curves.push_back({using_cols(file, "ref.") + " with lines " + std::string(kReferenceStyle) + " " +
                           Title(ReferenceTitle(runs, refs, k)),
-                      DataFile(runs[k], "path")});
+                      file});
   }
   s += "  # start points are marked with a dot\n";
   s += PlotCommand(f == Figure::kPath3d ? "splot" : "plot", curves);
@@ -567,7 +601,7 @@ bool Has(const Available* available, std::size_t k, const std::string& column) {
   return std::find(v.begin(), v.end(), column) != v.end();
 }
 
-std::vector<Panel> SeriesPanels(std::string_view data, const std::vector<SeriesSpec>& specs,
+std::vector<Panel> SeriesPanels(std::string_view data, const DataColumns& files, const std::vector<SeriesSpec>& specs,
                                 const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window,
                                 const Available* available = nullptr) {
   std::vector<Panel> panels;
@@ -577,14 +611,12 @@ std::vector<Panel> SeriesPanels(std::string_view data, const std::vector<SeriesS
   for (const auto& sp : specs) {
     const bool first = panels.empty();
     Panel p{sp.y_label, {}, true, sp.setup + window};
-    auto using_col = [&](const std::string& c) {
-      return sp.degrees ? "using 't':(column('" + c + "')*deg)" : "using 't':'" + c + "'";
-    };
     for (std::size_t k = 0; k < runs.size(); ++k) {
       if (!Has(available, k, sp.column)) continue;
       const bool titled = !in_legend[k];
       in_legend[k] = true;
       const std::string file = DataFile(runs[k], data);
+      const auto using_col = [&](const std::string& c) { return files.Using(file, {"t", c}, sp.degrees); };
       const std::string lt = std::to_string(Style(k)) + Width(k, runs.size());
       if (sp.cmd_column.empty()) {
         p.curves.push_back({using_col(sp.column) + " with lines lt " + lt + " " + PanelTitle(titled, runs[k].label), file});
@@ -600,9 +632,10 @@ std::vector<Panel> SeriesPanels(std::string_view data, const std::vector<SeriesS
     if (!sp.ref_column.empty()) {
       for (std::size_t k = 0; k < runs.size(); ++k) {
         if (!refs[k]) continue;
-        p.curves.push_back({using_col(sp.ref_column) + " with lines " + std::string(kReferenceStyle) + " " +
-                                PanelTitle(first, ReferenceTitle(runs, refs, k)),
-                            DataFile(runs[k], data)});
+        const std::string file = DataFile(runs[k], data);
+        p.curves.push_back({files.Using(file, {"t", sp.ref_column}, sp.degrees) + " with lines " +
+                                std::string(kReferenceStyle) + " " + PanelTitle(first, ReferenceTitle(runs, refs, k)),
+                            file});
       }
     }
     panels.push_back(std::move(p));
@@ -610,9 +643,10 @@ std::vector<Panel> SeriesPanels(std::string_view data, const std::vector<SeriesS
   return panels;
 }
 
-std::string SeriesBody(std::string_view data, const std::string& title, const std::vector<SeriesSpec>& specs,
-                       const std::vector<Run>& runs, const std::vector<bool>& refs, const std::string& window = {}) {
-  return PanelGrid(title, SeriesPanels(data, specs, runs, refs, window));
+std::string SeriesBody(std::string_view data, const DataColumns& files, const std::string& title,
+                       const std::vector<SeriesSpec>& specs, const std::vector<Run>& runs,
+                       const std::vector<bool>& refs, const std::string& window = {}) {
+  return PanelGrid(title, SeriesPanels(data, files, specs, runs, refs, window));
 }
 
 bool IsPath(Figure f) { return f == Figure::kPath3d || f == Figure::kPathXy || f == Figure::kPathXz; }
@@ -756,7 +790,7 @@ std::string ActuatorPanelSetup(const PlotOptions& o, const std::vector<Run>& run
 }
 
 std::string ActuatorsBody(const PlotOptions& o, const std::vector<Run>& runs, const ActuatorPlan& plan,
-                          const std::string& window) {
+                          const DataColumns& files, const std::string& window) {
   std::vector<SeriesSpec> specs;
   for (std::size_t i = 0; i < plan.panels.size(); ++i) {
     const std::string& c = plan.panels[i];
@@ -764,7 +798,7 @@ std::string ActuatorsBody(const PlotOptions& o, const std::vector<Run>& runs, co
                      plan.commanded[i] ? "act." + c + std::string(kCommandSuffix) : "",
                      ActuatorPanelSetup(o, runs, plan, i)});
   }
-  auto panels = SeriesPanels("actuators", specs, runs, {}, window, &plan.columns);
+  auto panels = SeriesPanels("actuators", files, specs, runs, {}, window, &plan.columns);
   for (auto& p : panels) p.enhanced_label = false;  // channel names are user text (T1, surge_port, ...)
   const bool commanded = std::find(plan.commanded.begin(), plan.commanded.end(), true) != plan.commanded.end();
   return PanelGrid(FigureTitle(o, commanded ? "actuator channels (solid: applied, dashed: held command)"
@@ -857,7 +891,7 @@ CurrentPlan PlanCurrent(const std::vector<Run>& runs, std::size_t max_points) {
 }
 
 std::string CurrentBody(const PlotOptions& o, const std::vector<Run>& runs, const CurrentPlan& plan,
-                        const std::string& window) {
+                        const DataColumns& files, const std::string& window) {
   // A component that is zero in every run (the vertical one, usually) is left out, as a DOF on
   // control_inputs; so is the direction when the horizontal current is zero throughout.
   const auto drawn = [&](const std::string& column, bool finite) {
@@ -892,7 +926,7 @@ std::string CurrentBody(const PlotOptions& o, const std::vector<Run>& runs, cons
     if (i < left.size()) specs.push_back(left[i]);
     if (i < right.size()) specs.push_back(right[i]);
   }
-  return PanelGrid(FigureTitle(o, "water current (NED)"), SeriesPanels("current", specs, runs, {}, window, &plan.columns));
+  return PanelGrid(FigureTitle(o, "water current (NED)"), SeriesPanels("current", files, specs, runs, {}, window, &plan.columns));
 }
 
 std::vector<std::string> SeriesColumns(Figure f) {
@@ -1069,6 +1103,11 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
   }
 
   MakeDirs(dir);
+  DataColumns files;
+  const auto write = [&](const Run& r, const std::string& suffix, const sim::Log& data) {
+    WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"), data);
+    files.Add(DataFile(r, suffix), data.names());
+  };
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const Run& r = runs[k];
     if (need_path) {
@@ -1078,22 +1117,19 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
       for (const auto& c : names) cols.push_back(&Column(r, c));
       const auto rows = StrideRows(r.log->rows(), options.max_points);
       WriteDataFile(dir / "plotdata" / (r.base + "_path.dat"), names, cols, &rows);
+      files.Add(DataFile(r, "path"), names);
     }
     // One file per figure and run, so that each script stays valid when another selection of
     // figures is written into the same directory later.
     for (Figure f : figs) {
       const auto cols = SeriesColumns(f);
       if (cols.empty()) continue;
-      WriteLogDataFile(dir / "plotdata" / (r.base + "_" + std::string(ToString(f)) + ".dat"),
-                       ThinEnvelope(*r.log, cols, options.max_points));
+      write(r, std::string(ToString(f)), ThinEnvelope(*r.log, cols, options.max_points));
     }
     if (figs.contains(Figure::kActuators) && !actuators.columns[k].empty()) {
-      WriteLogDataFile(dir / "plotdata" / (r.base + "_actuators.dat"),
-                       ThinEnvelope(*r.log, actuators.columns[k], options.max_points));
+      write(r, "actuators", ThinEnvelope(*r.log, actuators.columns[k], options.max_points));
     }
-    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) {
-      WriteLogDataFile(dir / "plotdata" / (r.base + "_current.dat"), current.data[k]);
-    }
+    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) write(r, "current", current.data[k]);
   }
 
   std::vector<fs::path> images;
@@ -1106,7 +1142,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
       case Figure::kPathXy:
       case Figure::kPathXz: {
         const auto refs = DistinctReferences(runs, kRefPosition);
-        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs), &queue,
+        Render(options, dir, base, "path of each run and the reference", PathBody(options, f, runs, refs, files), &queue,
                &images);
         break;
       }
@@ -1116,7 +1152,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                                                {"err.z", "e_z = z_{ref} - z (m)", false, "", "", ""},
                                                {"err.pos", "|e_p| (m)", false, "", "", ""}};
         Render(options, dir, base, "position tracking errors (reference - actual, NED)",
-               SeriesBody(base, FigureTitle(options, "position errors"), specs, runs, {}, window), &queue, &images);
+               SeriesBody(base, files, FigureTitle(options, "position errors"), specs, runs, {}, window), &queue, &images);
         break;
       }
       case Figure::kAttitudeErrors: {
@@ -1124,7 +1160,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                                                {"err.theta", "e_θ (°)", true, "", "", ""},
                                                {"err.psi", "e_ψ (°)", true, "", "", ""}};
         Render(options, dir, base, "attitude errors (reference - actual Euler zyx angles, wrapped)",
-               SeriesBody(base, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &queue, &images);
+               SeriesBody(base, files, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &queue, &images);
         break;
       }
       case Figure::kControlInputs: {
@@ -1147,7 +1183,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
         Render(options, dir, base,
                "generalized forces: applied (solid) and commanded (dashed); y range from the applied force and the "
                "actuation limits (red dotted), commanded values beyond it are cut off",
-               SeriesBody(base, FigureTitle(options, "control inputs (solid: applied, dashed: commanded)"), specs,
+               SeriesBody(base, files, FigureTitle(options, "control inputs (solid: applied, dashed: commanded)"), specs,
                           runs, {}, window),
                &queue, &images);
         break;
@@ -1161,20 +1197,20 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
           specs.push_back({c, c + (i < 3 ? " (m/s)" : " (°/s)"), i >= 3, "ref." + c, "", ""});
         }
         Render(options, dir, base, "body velocities and their references",
-               SeriesBody(base, FigureTitle(options, "body velocities"), specs, runs, refs, window), &queue, &images);
+               SeriesBody(base, files, FigureTitle(options, "body velocities"), specs, runs, refs, window), &queue, &images);
         break;
       }
       case Figure::kActuators:
         Render(options, dir, base,
                "actuator channels act.*: applied (solid) and held command act.*.cmd (dashed, where logged); y range "
                "from the values and the channel limits (red dotted)",
-               ActuatorsBody(options, runs, actuators, window), &queue, &images);
+               ActuatorsBody(options, runs, actuators, files, window), &queue, &images);
         break;
       case Figure::kCurrent:
         Render(options, dir, base,
                "water current v_c in NED, its speed and the horizontal direction it flows towards (degrees from "
                "north, clockwise)",
-               CurrentBody(options, runs, current, window), &queue, &images);
+               CurrentBody(options, runs, current, files, window), &queue, &images);
         break;
     }
   }
@@ -1213,9 +1249,11 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
 
   MakeDirs(dir);
   const std::string suffix = plot.name;
+  DataColumns files;
   for (const auto& r : runs) {
-    WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"),
-                     ThinEnvelope(*r.log, plot.columns, options.max_points));
+    const sim::Log data = ThinEnvelope(*r.log, plot.columns, options.max_points);
+    WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"), data);
+    files.Add(DataFile(r, suffix), data.names());
   }
 
   auto ref_curves = [&](const std::string& column, std::vector<Curve>* curves) {
@@ -1236,9 +1274,10 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
       p.y_label = c;
       p.enhanced_label = false;
       for (std::size_t k = 0; k < runs.size(); ++k) {
-        p.curves.push_back({"using 't':" + Gp(c) + " with lines lt " + std::to_string(Style(k)) + " " +
+        const std::string file = DataFile(runs[k], suffix);
+        p.curves.push_back({files.Using(file, {"t", c}) + " with lines lt " + std::to_string(Style(k)) + " " +
                                 PanelTitle(panels.empty(), runs[k].label),
-                            DataFile(runs[k], suffix)});
+                            file});
       }
       ref_curves(c, &p.curves);
       panels.push_back(std::move(p));
@@ -1249,13 +1288,14 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
     for (std::size_t k = 0; k < runs.size(); ++k) {
       for (std::size_t c = 0; c < plot.columns.size(); ++c) {
         const std::string name = runs.size() == 1 ? plot.columns[c] : runs[k].label + ": " + plot.columns[c];
-        curves.push_back({"using 't':" + Gp(plot.columns[c]) + " with lines lt " +
+        const std::string file = DataFile(runs[k], suffix);
+        curves.push_back({files.Using(file, {"t", plot.columns[c]}) + " with lines lt " +
                               std::to_string(Style(k * plot.columns.size() + c)) + " " + Title(name),
-                          DataFile(runs[k], suffix)});
+                          file});
       }
     }
     ref_curves("", &curves);
-    body = "  reset\n  set grid\n  set key top right opaque box samplen 3 font ',9'\n  set offsets 0, 0, graph 0.05, graph 0.05\n";
+    body = "  reset\n  set datafile columnheaders\n  set grid\n  set key top right opaque box samplen 3 font ',9'\n  set offsets 0, 0, graph 0.05, graph 0.05\n";
     body += "  set title " + Gp(title) + " noenhanced\n";
     body += "  set xlabel " + Gp(plot.x_label) + " noenhanced\n  set ylabel " + Gp(plot.y_label) + " noenhanced\n";
     body += PlotCommand("plot", curves);

@@ -82,6 +82,20 @@ std::size_t Count(const std::string& s, const std::string& part) {
   return n;
 }
 
+// The start of a curve drawn from column `column` of figure data file plotdata/<file> against t:
+// "'plotdata/<file>' using 1:<its number>" (the scripts address columns by number, the file's
+// header row names them).
+std::string CurveOf(const fs::path& dir, const std::string& file, const std::string& column) {
+  const std::string text = ReadFile(dir / "plotdata" / file);
+  std::istringstream header(text.substr(0, text.find('\n')));
+  std::string name;
+  for (int k = 1; header >> name; ++k) {
+    if (name == '"' + column + '"') return "'plotdata/" + file + "' using 1:" + std::to_string(k);
+  }
+  ADD_FAILURE() << file << " has no column " << column;
+  return "(no column " + column + ")";
+}
+
 // ============================================================ CSV
 
 TEST(OutputIntegrity, AFullDiskIsAWriteErrorForEveryWriter) {
@@ -549,11 +563,21 @@ TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
 
   // Roll is zero in both runs: no K panel. The others are drawn applied and commanded.
   const std::string control = ReadFile(dir.path() / "control_inputs.gp");
-  EXPECT_FALSE(Contains(control, "'tau.K'"));
-  EXPECT_FALSE(Contains(control, "'tau_cmd.K'"));
+  const auto curve = [&](const std::string& column) {
+    return CurveOf(dir.path(), "run1_control_inputs.dat", column) + " with";
+  };
+  EXPECT_FALSE(Contains(control, curve("tau.K")));
+  EXPECT_FALSE(Contains(control, curve("tau_cmd.K")));
   for (const char* f : {"X", "Y", "Z", "N"}) {
-    EXPECT_TRUE(Contains(control, std::string("'tau.") + f + "'")) << f;
-    EXPECT_TRUE(Contains(control, std::string("'tau_cmd.") + f + "'")) << f;
+    EXPECT_TRUE(Contains(control, curve(std::string("tau.") + f))) << f;
+    EXPECT_TRUE(Contains(control, curve(std::string("tau_cmd.") + f))) << f;
+  }
+  // Every script addresses its data by column number (twice as fast in gnuplot as by name) and
+  // skips the header row that names the columns for people.
+  for (Figure f : AllFigures()) {
+    const std::string script = ReadFile(dir.path() / (std::string(ToString(f)) + ".gp"));
+    EXPECT_FALSE(Contains(script, "using '")) << ToString(f);
+    EXPECT_TRUE(Contains(script, "set datafile columnheaders")) << ToString(f);
   }
   // Both runs share the reference: it is drawn once per path figure.
   const std::string path = ReadFile(dir.path() / "path3d.gp");
@@ -620,9 +644,10 @@ TEST(OutputPlots, ActuatorsFigureHasAPanelPerChannelWithItsCommandAndLimits) {
   EXPECT_EQ(Count(script, "first 30 to graph 1, first 30 nohead"), 1u) << "only T1 has limits";
   // surge_port has no limits: applied and command span [-10, 10].
   EXPECT_TRUE(Contains(script, "set yrange [-11.6:11.6]")) << script;
-  EXPECT_EQ(Count(script, "using 't':'act.T1.cmd' with lines lt 1"), 1u);
-  EXPECT_EQ(Count(script, "'act.T1.cmd'"), 1u) << "run 'ideal' logs no commands";
-  EXPECT_EQ(Count(script, "using 't':'act.T1' with lines lt 2"), 1u);
+  EXPECT_EQ(Count(script, CurveOf(dir.path(), "run1_actuators.dat", "act.T1.cmd") + " with lines lt 1"), 1u);
+  EXPECT_FALSE(Contains(ReadFile(dir.path() / "plotdata" / "run2_actuators.dat"), "act.T1.cmd"));
+  EXPECT_FALSE(Contains(script, "'ideal commanded'")) << "run 'ideal' logs no commands";
+  EXPECT_EQ(Count(script, CurveOf(dir.path(), "run2_actuators.dat", "act.T1") + " with lines lt 2"), 1u);
   EXPECT_TRUE(Contains(script, "title 'gate applied' noenhanced"));
   EXPECT_TRUE(Contains(script, "title 'gate commanded' noenhanced"));
   EXPECT_TRUE(Contains(script, "title 'ideal applied' noenhanced"));
@@ -696,7 +721,7 @@ TEST(OutputPlots, CurrentFigureOnlyForANonZeroCurrent) {
   script = ReadFile(dir.path() / "current.gp");
   EXPECT_TRUE(Contains(script, "set yrange [-180:180]")) << script;
   EXPECT_TRUE(Contains(script, "\"-90 W\" -90")) << script;
-  EXPECT_TRUE(Contains(script, "using 't':'current.d'")) << "a vertical current is drawn";
+  EXPECT_TRUE(Contains(script, CurveOf(dir.path(), "run1_current.dat", "current.d"))) << "a vertical current is drawn";
 }
 
 TEST(OutputPlots, DifferentReferencesAreEachDrawn) {
