@@ -14,10 +14,12 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <future>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <set>
-#include <map>
 #include <thread>
 
 #include "uvtrack/common/error.hpp"
@@ -261,7 +263,10 @@ struct Curve {
 // columnheaders` in every script skips it).
 class DataColumns {
  public:
-  void Add(std::string file, std::vector<std::string> names) { files_[std::move(file)] = std::move(names); }
+  void Add(std::string file, std::vector<std::string> names) {
+    const auto [it, added] = files_.emplace(file, names);
+    if (!added && it->second != names) throw Error("internal: plot data file " + file + " written with other columns");
+  }
 
   // "using 1:5", or "using 1:(column(5)*deg)" with `degrees` (the last column, in radians, drawn
   // in degrees). Throws when the file was not written or lacks a column: a script is never
@@ -309,9 +314,19 @@ struct Panel {
   std::string setup;           // gnuplot lines before this panel's plot (range, limit and window lines)
 };
 
+// The panel columns of a grid of `panels` panels (up to 16 panels: thrusters).
+std::size_t GridColumns(std::size_t panels) { return panels <= 3 ? 1 : panels <= 8 ? 2 : panels <= 12 ? 3 : 4; }
+
+// Rows per run in the data of a time-series figure of `grid_columns` panel columns: its panels
+// are at most width / grid_columns wide, so max_points / grid_columns keeps two rows (a bucket's
+// minimum and maximum) per pixel column of a panel at the default size.
+std::size_t SeriesPoints(const PlotOptions& o, std::size_t grid_columns) {
+  return std::max<std::size_t>(4, o.max_points / std::max<std::size_t>(1, grid_columns));
+}
+
 std::string PanelGrid(const std::string& title, const std::vector<Panel>& panels) {
   const int n = static_cast<int>(panels.size());
-  const int cols = n <= 3 ? 1 : n <= 8 ? 2 : n <= 12 ? 3 : 4;  // up to 16 panels (thrusters)
+  const int cols = static_cast<int>(GridColumns(panels.size()));
   const int rows = (n + cols - 1) / cols;
   std::string s;
   s += "  reset\n";
@@ -388,12 +403,29 @@ std::string ImageProblem(const fs::path& img) {
   return "";
 }
 
-/// Runs `script` in `dir` for one image format ("png" or "svg") and checks `images`.
-void RunGnuplot(const PlotOptions& o, const fs::path& dir, const std::string& script, const std::string& format,
-                const std::vector<fs::path>& images) {
-  const std::string cmd = "cd " + ShellQuote(dir.string()) + " && " + ShellQuote(o.gnuplot) + " -d -e " +
-                          ShellQuote("formats='" + format + "'") + " " + ShellQuote(script) + " 2>&1";
-  const CommandResult r = RunShell(cmd);
+/// One image to draw: `script` (in `dir`) run for one format, and its estimated cost.
+struct GnuplotJob {
+  fs::path dir;
+  std::string script;
+  std::string format;  ///< "png" or "svg"
+  fs::path image;
+  double cost = 1.0;   ///< relative drawing time, for balancing the processes (GnuplotQueue)
+};
+
+/// Runs `jobs` (all in one folder) in one gnuplot process, a script after another
+/// (`gnuplot -d -e "formats='png'" a.gp -e "formats='svg'" b.gp ...`: every script starts with
+/// `reset` and sets its own line types and terminal, so it draws the same image as alone), and
+/// checks their images. The error names the first script (GnuplotQueue runs a failed group's
+/// scripts again one by one to name the one that fails).
+void RunGnuplot(const PlotOptions& o, const std::vector<const GnuplotJob*>& jobs) {
+  if (jobs.empty()) return;
+  const fs::path& dir = jobs.front()->dir;
+  std::string cmd = "cd " + ShellQuote(dir.string()) + " && " + ShellQuote(o.gnuplot) + " -d";
+  for (const GnuplotJob* j : jobs) {
+    if (j->dir != dir) throw Error("internal: one gnuplot process for two folders");
+    cmd += " -e " + ShellQuote("formats='" + j->format + "'") + " " + ShellQuote(j->script);
+  }
+  const CommandResult r = RunShell(cmd + " 2>&1");
   // A file system that is full (or nearly) explains a failed or incomplete figure: that is a
   // failure to write the results, not a figure gnuplot cannot draw.
   const auto disk_full = [&] {
@@ -402,18 +434,18 @@ void RunGnuplot(const PlotOptions& o, const fs::path& dir, const std::string& sc
     return !ec && sp.available < (std::uintmax_t{1} << 20);
   };
   if (r.status != 0) {
-    const std::string what = "gnuplot failed on " + (dir / script).string() + " (" +
+    const std::string what = "gnuplot failed on " + (dir / jobs.front()->script).string() + " (" +
                              (r.status < 0 ? std::string("killed or not run") : "exit status " + std::to_string(r.status)) +
                              "): " + (r.output.empty() ? std::string("no output") : r.output);
     if (disk_full()) throw WriteError(what + " (less than 1 MiB left on the file system of " + dir.string() + ")");
     throw Error(what);
   }
-  for (const auto& img : images) {
-    const std::string problem = ImageProblem(img);
+  for (const GnuplotJob* j : jobs) {
+    const std::string problem = ImageProblem(j->image);
     if (!problem.empty()) {
       // gnuplot reported success, so the file itself is broken: never a complete-looking result.
-      throw WriteError("gnuplot did not write " + img.string() + " completely (" + problem + ") from " +
-                       (dir / script).string() + (disk_full() ? "; the file system is full" : "") +
+      throw WriteError("gnuplot did not write " + j->image.string() + " completely (" + problem + ") from " +
+                       (dir / j->script).string() + (disk_full() ? "; the file system is full" : "") +
                        (r.output.empty() ? std::string() : ": " + r.output));
     }
   }
@@ -432,44 +464,97 @@ void MakeDirs(const fs::path& dir) {
   if (ec) throw Error("cannot create plot directory " + (dir / "plotdata").string() + ": " + ec.message());
 }
 
-/// One gnuplot process to run: a script and the one image it draws.
-struct GnuplotJob {
-  fs::path dir;
-  std::string script;
-  std::string format;  ///< "png" or "svg"
-  fs::path image;
-};
-
-/// The gnuplot processes of one call, started together (plot_jobs at a time) once every script
-/// and data file is written. A failure is the first failed job's in the order they were queued,
-/// whatever the order they finished in, so the error is the same as a serial run's.
+/// The images of one call, drawn once every script and data file is written, by plot_jobs
+/// gnuplot processes at once (as many as cores by default). Starting gnuplot and its PNG
+/// terminal costs about as much as drawing a figure, so a process draws several images one after
+/// another (RunGnuplot) — but at most one SVG: gnuplot 5.4's svg terminal carries a colour
+/// attribute from one image into the next of the same process (after a plot with an opaque key
+/// the next image's first group says stroke="black" instead of "currentColor"), while PNG after
+/// PNG, PNG after SVG and SVG after PNG were each checked byte-identical to the image drawn alone
+/// (every pair of the 2000-s run's figures; OutputPlots.AGroupedProcessDrawsTheSameImagesAsOneEach).
+/// So the images are the same whatever plot_jobs is. Grouping: the images longest first (by
+/// estimated cost), a PNG to the least loaded of plot_jobs processes, an SVG to the least loaded
+/// of those without one, or else a process of its own; the processes run longest first.
+/// A failure is the first failed image's in the order they were queued, whatever the order they
+/// finished in, so the error is the same as a serial run's.
 class GnuplotQueue {
  public:
   explicit GnuplotQueue(const PlotOptions& o) : o_(o) {}
 
-  void Add(const fs::path& dir, const std::string& script, const std::vector<fs::path>& images) {
-    for (const auto& img : images) jobs_.push_back({dir, script, img.extension() == ".png" ? "png" : "svg", img});
+  /// `curves`: the data curves the script draws, for the cost estimate.
+  void Add(const fs::path& dir, const std::string& script, const std::vector<fs::path>& images, std::size_t curves) {
+    for (const auto& img : images) {
+      const bool png = img.extension() == ".png";
+      // Measured on the 2000-s run's figures: a PNG (pngcairo) costs about twice an SVG, and
+      // both grow with the curves drawn (about 2400 points each).
+      jobs_.push_back({dir, script, png ? "png" : "svg", img, (png ? 2.0 : 1.0) * (2.0 + static_cast<double>(curves))});
+    }
   }
 
   void Run() const {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const std::size_t width = std::min<std::size_t>(jobs_.size(), o_.plot_jobs > 0 ? o_.plot_jobs : hw);
+    if (width == 0) return;
+    std::vector<std::size_t> order(jobs_.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return jobs_[a].cost > jobs_[b].cost; });
+    struct Group {
+      std::vector<std::size_t> jobs;
+      double load = 0.0;
+      bool svg = false;
+    };
+    std::vector<Group> groups(width);
+    for (std::size_t k : order) {
+      const bool svg = jobs_[k].format == "svg";
+      Group* least = nullptr;
+      for (std::size_t g = 0; g < width; ++g) {
+        if (svg && groups[g].svg) continue;
+        if (least == nullptr || groups[g].load < least->load) least = &groups[g];
+      }
+      if (least == nullptr) least = &groups.emplace_back();
+      least->jobs.push_back(k);
+      least->load += jobs_[k].cost;
+      least->svg = least->svg || svg;
+    }
+    std::erase_if(groups, [](const Group& g) { return g.jobs.empty(); });
+    std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.load > b.load; });
+
+    // A failed group is run again one image at a time up to the first that fails alone, whose
+    // error is kept; the first kept error in queue order is thrown. (Were a group to fail only as
+    // a whole, its own error is kept.)
     std::vector<std::exception_ptr> errors(jobs_.size());
-    std::atomic<std::size_t> next{0};
-    const auto work = [&] {
-      for (std::size_t k = next++; k < jobs_.size(); k = next++) {
+    const auto draw = [&](std::vector<std::size_t> group) {
+      std::sort(group.begin(), group.end());
+      std::vector<const GnuplotJob*> batch;
+      for (std::size_t k : group) batch.push_back(&jobs_[k]);
+      try {
+        RunGnuplot(o_, batch);
+        return;
+      } catch (...) {
+        errors[group.front()] = std::current_exception();
+      }
+      if (group.size() == 1) return;
+      for (std::size_t k : group) {
         try {
-          RunGnuplot(o_, jobs_[k].dir, jobs_[k].script, jobs_[k].format, {jobs_[k].image});
+          RunGnuplot(o_, {&jobs_[k]});
         } catch (...) {
+          errors[group.front()] = nullptr;
           errors[k] = std::current_exception();
+          return;
         }
       }
     };
-    if (width <= 1) {
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+      for (std::size_t g = next++; g < groups.size(); g = next++) draw(groups[g].jobs);
+    };
+    const std::size_t threads = std::min(width, groups.size());
+    if (threads <= 1) {
       work();
     } else {
       std::vector<std::thread> pool;
-      for (std::size_t w = 0; w < width; ++w) pool.emplace_back(work);
+      for (std::size_t w = 0; w < threads; ++w) pool.emplace_back(work);
       for (auto& t : pool) t.join();
     }
     for (const auto& e : errors) {
@@ -482,13 +567,15 @@ class GnuplotQueue {
   std::vector<GnuplotJob> jobs_;
 };
 
-// Writes <base>.gp, queues its gnuplot processes (one per format), appends the images to `out`.
+// Writes <base>.gp, queues its images (one per format), appends them to `out`.
 void Render(const PlotOptions& o, const fs::path& dir, std::string_view base, std::string_view what,
             const std::string& body, GnuplotQueue* queue, std::vector<fs::path>* out) {
   const std::string script = std::string(base) + ".gp";
   WriteTextFile(dir / script, Preamble(what, base) + FormatLoop(o, base, body));
   const auto images = Images(o, dir, base);
-  queue->Add(dir, script, images);
+  std::size_t curves = 0;
+  for (auto at = body.find("'plotdata/"); at != std::string::npos; at = body.find("'plotdata/", at + 1)) ++curves;
+  queue->Add(dir, script, images, curves);
   out->insert(out->end(), images.begin(), images.end());
 }
 
@@ -891,7 +978,7 @@ CurrentPlan PlanCurrent(const std::vector<Run>& runs, std::size_t max_points) {
 }
 
 std::string CurrentBody(const PlotOptions& o, const std::vector<Run>& runs, const CurrentPlan& plan,
-                        const DataColumns& files, const std::string& window) {
+                        const DataColumns& files, const std::string& window, std::size_t* panels) {
   // A component that is zero in every run (the vertical one, usually) is left out, as a DOF on
   // control_inputs; so is the direction when the horizontal current is zero throughout.
   const auto drawn = [&](const std::string& column, bool finite) {
@@ -926,6 +1013,7 @@ std::string CurrentBody(const PlotOptions& o, const std::vector<Run>& runs, cons
     if (i < left.size()) specs.push_back(left[i]);
     if (i < right.size()) specs.push_back(right[i]);
   }
+  *panels = specs.size();
   return PanelGrid(FigureTitle(o, "water current (NED)"), SeriesPanels("current", files, specs, runs, {}, window, &plan.columns));
 }
 
@@ -992,11 +1080,43 @@ Figure ParseFigure(std::string_view name) {
   throw Error("unknown figure '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
+namespace {
+
+// The answer per executable, computed once (by the first caller, or in the background after
+// PrefetchGnuplotCheck).
+std::shared_future<bool> GnuplotCheck(const std::string& gnuplot, std::launch policy) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_future<bool>> checks;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto it = checks.find(gnuplot);
+  if (it != checks.end()) return it->second;
+  std::shared_future<bool> f = std::async(policy, [gnuplot] {
+                                 if (gnuplot.empty()) return false;
+                                 const CommandResult r = RunShell(ShellQuote(gnuplot) + " -d -e " +
+                                                                  ShellQuote("set terminal pngcairo; set terminal svg") +
+                                                                  " 2>&1");
+                                 return r.status == 0;
+                               }).share();
+  checks.emplace(gnuplot, f);
+  return f;
+}
+
+}  // namespace
+
 bool GnuplotAvailable(const std::string& gnuplot) {
-  if (gnuplot.empty()) return false;
-  const CommandResult r =
-      RunShell(ShellQuote(gnuplot) + " -d -e " + ShellQuote("set terminal pngcairo; set terminal svg") + " 2>&1");
-  return r.status == 0;
+  try {
+    return GnuplotCheck(gnuplot, std::launch::deferred).get();
+  } catch (const std::exception&) {
+    return false;  // popen could not start a shell: no gnuplot for us
+  }
+}
+
+void PrefetchGnuplotCheck(const std::string& gnuplot) {
+  try {
+    GnuplotCheck(gnuplot, std::launch::async);
+  } catch (const std::system_error&) {
+    // no thread to spare: GnuplotAvailable checks when asked
+  }
 }
 
 std::vector<std::size_t> StrideRows(std::size_t n, std::size_t max_points) {
@@ -1102,39 +1222,34 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
     for (const auto& c : series_cols) Column(r, c);
   }
 
-  MakeDirs(dir);
+  // The data files' columns first (the scripts address them by number), their rows after the
+  // figures' layouts are known (SeriesPoints).
   DataColumns files;
-  const auto write = [&](const Run& r, const std::string& suffix, const sim::Log& data) {
-    WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"), data);
-    files.Add(DataFile(r, suffix), data.names());
+  const auto names_of = [](const std::vector<std::string>& cols) {
+    std::vector<std::string> names = {"t"};
+    names.insert(names.end(), cols.begin(), cols.end());
+    return names;
   };
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const Run& r = runs[k];
-    if (need_path) {
-      std::vector<std::string> names = {"t"};
-      names.insert(names.end(), kPathColumns.begin(), kPathColumns.end());
-      std::vector<const std::vector<double>*> cols;
-      for (const auto& c : names) cols.push_back(&Column(r, c));
-      const auto rows = StrideRows(r.log->rows(), options.max_points);
-      WriteDataFile(dir / "plotdata" / (r.base + "_path.dat"), names, cols, &rows);
-      files.Add(DataFile(r, "path"), names);
-    }
-    // One file per figure and run, so that each script stays valid when another selection of
-    // figures is written into the same directory later.
+    if (need_path) files.Add(DataFile(r, "path"), names_of(kPathColumns));
     for (Figure f : figs) {
       const auto cols = SeriesColumns(f);
-      if (cols.empty()) continue;
-      write(r, std::string(ToString(f)), ThinEnvelope(*r.log, cols, options.max_points));
+      if (!cols.empty()) files.Add(DataFile(r, ToString(f)), names_of(cols));
     }
     if (figs.contains(Figure::kActuators) && !actuators.columns[k].empty()) {
-      write(r, "actuators", ThinEnvelope(*r.log, actuators.columns[k], options.max_points));
+      files.Add(DataFile(r, "actuators"), names_of(actuators.columns[k]));
     }
-    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) write(r, "current", current.data[k]);
+    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) {
+      files.Add(DataFile(r, "current"), current.data[k].names());
+    }
   }
 
+  MakeDirs(dir);
   std::vector<fs::path> images;
   GnuplotQueue queue(options);
   const std::string window = WindowLines(options, runs);
+  std::map<Figure, std::size_t> grid_columns;  // of the time-series figures
   for (Figure f : figs) {
     const std::string base(ToString(f));
     switch (f) {
@@ -1151,6 +1266,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                                                {"err.y", "e_y = y_{ref} - y (m)", false, "", "", ""},
                                                {"err.z", "e_z = z_{ref} - z (m)", false, "", "", ""},
                                                {"err.pos", "|e_p| (m)", false, "", "", ""}};
+        grid_columns[f] = GridColumns(specs.size());
         Render(options, dir, base, "position tracking errors (reference - actual, NED)",
                SeriesBody(base, files, FigureTitle(options, "position errors"), specs, runs, {}, window), &queue, &images);
         break;
@@ -1159,6 +1275,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
         const std::vector<SeriesSpec> specs = {{"err.phi", "e_φ (°)", true, "", "", ""},
                                                {"err.theta", "e_θ (°)", true, "", "", ""},
                                                {"err.psi", "e_ψ (°)", true, "", "", ""}};
+        grid_columns[f] = GridColumns(specs.size());
         Render(options, dir, base, "attitude errors (reference - actual Euler zyx angles, wrapped)",
                SeriesBody(base, files, FigureTitle(options, "attitude errors"), specs, runs, {}, window), &queue, &images);
         break;
@@ -1180,6 +1297,7 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
                              "tau_cmd." + std::string(kTauNames[i]), ""});
           }
         }
+        grid_columns[f] = GridColumns(specs.size());
         Render(options, dir, base,
                "generalized forces: applied (solid) and commanded (dashed); y range from the applied force and the "
                "actuation limits (red dotted), commanded values beyond it are cut off",
@@ -1196,22 +1314,59 @@ std::vector<fs::path> WritePlots(const std::vector<PlotSeries>& series, const fs
           const std::string c(kNuNames[i]);
           specs.push_back({c, c + (i < 3 ? " (m/s)" : " (°/s)"), i >= 3, "ref." + c, "", ""});
         }
+        grid_columns[f] = GridColumns(specs.size());
         Render(options, dir, base, "body velocities and their references",
                SeriesBody(base, files, FigureTitle(options, "body velocities"), specs, runs, refs, window), &queue, &images);
         break;
       }
       case Figure::kActuators:
+        grid_columns[f] = GridColumns(actuators.panels.size());
         Render(options, dir, base,
                "actuator channels act.*: applied (solid) and held command act.*.cmd (dashed, where logged); y range "
                "from the values and the channel limits (red dotted)",
                ActuatorsBody(options, runs, actuators, files, window), &queue, &images);
         break;
-      case Figure::kCurrent:
+      case Figure::kCurrent: {
+        std::size_t panels = 0;
+        const std::string body = CurrentBody(options, runs, current, files, window, &panels);
+        grid_columns[f] = GridColumns(panels);
         Render(options, dir, base,
                "water current v_c in NED, its speed and the horizontal direction it flows towards (degrees from "
                "north, clockwise)",
-               CurrentBody(options, runs, current, files, window), &queue, &images);
+               body, &queue, &images);
         break;
+      }
+    }
+  }
+
+  // The data: paths at most max_points rows per run (strided), time series thinned to two rows
+  // per pixel column of their panels (SeriesPoints). One file per figure and run, so that each
+  // script stays valid when another selection of figures is written into the same directory later.
+  const auto write = [&](const Run& r, const std::string& suffix, const sim::Log& data) {
+    files.Add(DataFile(r, suffix), data.names());  // the columns the script was written for
+    WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"), data);
+  };
+  const auto points = [&](Figure f) { return SeriesPoints(options, grid_columns.at(f)); };
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Run& r = runs[k];
+    if (need_path) {
+      const std::vector<std::string> names = names_of(kPathColumns);
+      std::vector<const std::vector<double>*> cols;
+      for (const auto& c : names) cols.push_back(&Column(r, c));
+      const auto rows = StrideRows(r.log->rows(), options.max_points);
+      WriteDataFile(dir / "plotdata" / (r.base + "_path.dat"), names, cols, &rows);
+    }
+    for (Figure f : figs) {
+      const auto cols = SeriesColumns(f);
+      if (!cols.empty()) write(r, std::string(ToString(f)), ThinEnvelope(*r.log, cols, points(f)));
+    }
+    if (figs.contains(Figure::kActuators) && !actuators.columns[k].empty()) {
+      write(r, "actuators", ThinEnvelope(*r.log, actuators.columns[k], points(Figure::kActuators)));
+    }
+    if (figs.contains(Figure::kCurrent) && !current.columns[k].empty()) {
+      const sim::Log& c = current.data[k];
+      const std::vector<std::string> cols(c.names().begin() + 1, c.names().end());
+      write(r, "current", ThinEnvelope(c, cols, points(Figure::kCurrent)));
     }
   }
   queue.Run();
@@ -1250,8 +1405,9 @@ std::vector<fs::path> WriteTelemetryPlot(const std::vector<PlotSeries>& series, 
   MakeDirs(dir);
   const std::string suffix = plot.name;
   DataColumns files;
+  const std::size_t points = SeriesPoints(options, plot.panels ? GridColumns(plot.columns.size()) : 1);
   for (const auto& r : runs) {
-    const sim::Log data = ThinEnvelope(*r.log, plot.columns, options.max_points);
+    const sim::Log data = ThinEnvelope(*r.log, plot.columns, points);
     WriteLogDataFile(dir / "plotdata" / (r.base + "_" + suffix + ".dat"), data);
     files.Add(DataFile(r, suffix), data.names());
   }

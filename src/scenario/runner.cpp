@@ -377,6 +377,7 @@ void WriteCompareHtml(const Scenario& s, const std::vector<RunSummary>& sums, co
 
 RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir, const RunOutputOptions& opt) {
   output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
+  if (opt.plots) output::PrefetchGnuplotCheck();  // answered while the run simulates
   sim::Log plot_log;
   RunSummary sum = RunOne(s, i, opt, stage.dir(), out_dir, &plot_log);
   WriteText(stage.dir() / "metrics.json", RunSummaryJson(sum).Dump(2) + "\n");
@@ -389,6 +390,7 @@ RunSummary RunAndWrite(const Scenario& s, std::size_t i, const fs::path& out_dir
 
 std::vector<RunSummary> CompareAndWrite(const Scenario& s, const fs::path& out_dir, const RunOutputOptions& opt) {
   output::StagedDirectory stage(out_dir, "resolved_scenario.yaml");
+  if (opt.plots) output::PrefetchGnuplotCheck();  // answered while the runs simulate
   std::vector<sim::Log> plot_logs(s.num_controllers());
   std::vector<RunSummary> sums;
   for (std::size_t i = 0; i < s.num_controllers(); ++i) {

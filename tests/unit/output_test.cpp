@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -552,12 +553,16 @@ TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
   EXPECT_EQ(images.size(), 2 * AllFigures().size());
   for (Figure f : AllFigures()) ExpectImages(dir.path(), std::string(ToString(f)));
   for (const auto& img : images) EXPECT_TRUE(fs::exists(img)) << img;
-  // Plot data is thinned to the bound, the log is not.
-  for (const char* file : {"run1_path.dat", "run2_path.dat", "run1_control_inputs.dat", "run2_velocities.dat",
-                           "run1_actuators.dat", "run2_current.dat"}) {
+  // Plot data is thinned to the bound, the log is not: max_points rows for a path or a
+  // one-column grid of panels, max_points / 2 for a two-column grid (panels half as wide).
+  const std::vector<std::pair<const char*, std::size_t>> thinned = {
+      {"run1_path.dat", 1},          {"run2_path.dat", 1},      {"run1_control_inputs.dat", 2},
+      {"run2_velocities.dat", 2},    {"run1_actuators.dat", 1}, {"run2_current.dat", 1},
+      {"run1_position_errors.dat", 2}, {"run2_attitude_errors.dat", 1}};
+  for (const auto& [file, grid_columns] : thinned) {
     const std::size_t rows = DataRows(dir.path() / "plotdata" / file);
-    EXPECT_LE(rows, opt.max_points) << file;
-    EXPECT_GE(rows, opt.max_points / 2) << file;
+    EXPECT_LE(rows, opt.max_points / grid_columns) << file;
+    EXPECT_GE(rows, opt.max_points / grid_columns / 2) << file;
   }
   EXPECT_EQ(a.rows(), 3001u);
 
@@ -584,6 +589,37 @@ TEST(OutputPlots, WritesEveryFigureAsPngAndSvg) {
   EXPECT_EQ(Count(path, "title 'reference'"), 1u);
   EXPECT_TRUE(Contains(path, "title 'controller_a' noenhanced"));
   EXPECT_TRUE(Contains(path, "title 'controller_b' noenhanced"));
+}
+
+TEST(OutputPlots, AGroupedProcessDrawsTheSameImagesAsOneEach) {
+  // WritePlots draws several images per gnuplot process (at most one SVG each: the svg terminal
+  // carries a colour attribute from one image into the next). Every image must be byte-identical
+  // to the one its script draws in a gnuplot of its own, whatever plot_jobs is.
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+  TempDir dir;
+  const sim::Log a = WithCurrent(WithThrusters(SyntheticRun(3001, 1.0, 0.0), true), 0.14, 0.05, 0.0);
+  const sim::Log b = WithCurrent(WithThrusters(SyntheticRun(3001, 2.0, 0.5), false), 0.14, 0.05, 0.0);
+  for (unsigned jobs : {1u, 2u, 3u}) {
+    PlotOptions opt;
+    opt.plot_jobs = jobs;
+    opt.max_points = 1000;
+    const fs::path grouped = dir.path() / ("grouped" + std::to_string(jobs));
+    const auto images = WritePlots({{"a", &a}, {"b", &b}}, grouped, opt);
+    ASSERT_EQ(images.size(), 2 * AllFigures().size());
+    const fs::path alone = dir.path() / ("alone" + std::to_string(jobs));
+    fs::copy(grouped, alone, fs::copy_options::recursive);
+    for (const auto& img : images) fs::remove(alone / img.filename());
+    for (Figure f : AllFigures()) {
+      for (const char* format : {"png", "svg"}) {
+        const std::string cmd = "cd '" + alone.string() + "' && gnuplot -e \"formats='" + format + "'\" " +
+                                std::string(ToString(f)) + ".gp > /dev/null 2>&1";
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      }
+    }
+    for (const auto& img : images) {
+      EXPECT_EQ(ReadFile(img), ReadFile(alone / img.filename())) << img << " with plot_jobs " << jobs;
+    }
+  }
 }
 
 TEST(OutputPlots, ControlInputsScaleToTheAppliedForceAndShowLimitsAndTheMetricWindow) {
@@ -823,6 +859,28 @@ TEST(OutputPlots, GnuplotFailureIsReportedWithItsOutput) {
   EXPECT_TRUE(Contains(msg, "gnuplot failed on " + (dir.path() / "position_errors.gp").string())) << msg;
   EXPECT_TRUE(Contains(msg, "exit status 127")) << msg;  // the shell's "command not found"
   EXPECT_TRUE(Contains(msg, "no-such-gnuplot")) << msg;  // ... and its message
+}
+
+TEST(OutputPlots, AFailureInAGroupedProcessNamesTheScriptThatFails) {
+  // One gnuplot process draws several images; when it fails, the error is that of the script that
+  // fails on its own (here a gnuplot wrapper refusing velocities.gp), not of the first in the group.
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot (with pngcairo and svg) is not available";
+  TempDir dir;
+  const fs::path wrapper = dir.path() / "picky-gnuplot";
+  {
+    std::ofstream w(wrapper);
+    w << "#!/bin/sh\nfor a in \"$@\"; do\n  if [ \"$a\" = velocities.gp ]; then echo 'velocities refused' >&2; exit 3; fi\n"
+         "done\nexec gnuplot \"$@\"\n";
+  }
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const sim::Log a = SyntheticRun(500, 1.0, 0.0);
+  PlotOptions opt;
+  opt.gnuplot = wrapper.string();
+  opt.plot_jobs = 1;  // every PNG in one process
+  const fs::path out = dir.path() / "plots";
+  const std::string msg = ErrorOf([&] { WritePlots({{"a", &a}}, out, opt); });
+  EXPECT_TRUE(Contains(msg, "gnuplot failed on " + (out / "velocities.gp").string() + " (exit status 3)")) << msg;
+  EXPECT_TRUE(Contains(msg, "velocities refused")) << msg;
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 // at other times because the switch depends on the vehicle's position) gets its own, labelled.
 //
 // Long logs are thinned for plotting only (log.csv is never touched), to at most
-// PlotOptions::max_points rows per run:
+// PlotOptions::max_points rows per run (max_points / C for a grid of C panel columns):
 //  - paths (geometry) keep every k-th row plus the last one (StrideRows);
 //  - time series keep, per bucket of consecutive rows and per column, the minimum and the
 //    maximum in their order of occurrence (ThinEnvelope), so chattering and spikes stay
@@ -79,14 +79,16 @@ struct PlotOptions {
   int height = 800;                        ///< image height, px
   bool png = true;
   bool svg = true;
-  /// Rows per run in the plot data, >= 4. The default is two rows (a bucket's minimum and
-  /// maximum) per pixel column of the default 1200-px width: a panel is never wider than the
-  /// image, so every pixel column of a time series still gets at least one bucket's envelope.
-  /// Raise it with `width`.
+  /// Rows per run in the plot data of a path or of a one-column grid of panels, >= 4; a grid of
+  /// C panel columns gets max_points / C (at least 4). The default is two rows (a bucket's
+  /// minimum and maximum) per pixel column of the default 1200-px width: a panel of a C-column
+  /// grid is at most width / C wide, so every pixel column of a time series still gets at least
+  /// one bucket's envelope. Raise it with `width`.
   std::size_t max_points = 2400;
   std::string gnuplot = "gnuplot";         ///< gnuplot executable (name on PATH or a path)
-  /// gnuplot processes at once (one per figure and format); 0: as many as cores. The images are
-  /// the same whatever the number: each process draws one file from its own script and data.
+  /// gnuplot processes at once, each drawing several images in turn (at most one SVG);
+  /// 0: as many as cores. The images are the same whatever the number (docs/outputs.md,
+  /// "Rendering in parallel").
   unsigned plot_jobs = 0;
   /// Actuation limits on the generalized force (N, N m): finite entries are drawn on the
   /// control-input panels, which are scaled to the applied force and these limits.
@@ -107,8 +109,14 @@ struct PlotOptions {
   }
 };
 
-/// True when `gnuplot` runs and has the pngcairo and svg terminals.
+/// True when `gnuplot` runs and has the pngcairo and svg terminals. Asked once per executable
+/// and process (a gnuplot start, about 0.07 s), then remembered: a study asks before each case's
+/// figures.
 bool GnuplotAvailable(const std::string& gnuplot = "gnuplot");
+
+/// Starts GnuplotAvailable's check in the background (a run calls it before simulating, so the
+/// answer is ready when the figures are drawn); GnuplotAvailable then waits for it.
+void PrefetchGnuplotCheck(const std::string& gnuplot = "gnuplot");
 
 /// Writes the selected figures of `runs` into `dir` (created if needed) and returns the image
 /// files written. Throws uvtrack::Error when a run has no log, an empty log or lacks a column a
