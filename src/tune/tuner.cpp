@@ -45,24 +45,30 @@ double ParseNumber(const std::string& s, const std::string& what) {
   return v;
 }
 
-/// Runs task(k) for k = 0 .. n-1 on up to `threads` threads.
+/// Runs task(k, w) for k = 0 .. n-1 on up to `threads` threads; w < threads is the worker (0: the
+/// calling thread), so a task may use per-worker scratch.
 template <class F>
 void ParallelFor(std::size_t n, unsigned threads, const F& task) {
   const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), n));
   if (workers <= 1) {
-    for (std::size_t k = 0; k < n; ++k) task(k);
+    for (std::size_t k = 0; k < n; ++k) task(k, 0u);
     return;
   }
   std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k = next++; k < n; k = next++) task(k);
+  auto work = [&](unsigned w) {
+    for (std::size_t k = next++; k < n; k = next++) task(k, w);
   };
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
-  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
+  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0u);
   for (auto& t : pool) t.join();
 }
+
+/// Per worker, the result a realisation is simulated into: its log keeps its memory from one
+/// run to the next (Simulator::RunInto), so a tuning run does not page-fault a fresh log for
+/// every evaluation (that was about 45 % of the time of BM_TuneDefaultPid, benchmarks/README.md).
+using Scratch = std::vector<sim::RunResult>;
 
 /// One realisation: J_k, or why it is not feasible (*fraction: the part of the run completed).
 struct Realisation {
@@ -73,10 +79,11 @@ struct Realisation {
 };
 
 Realisation RunRealisation(const scenario::Scenario& s, std::size_t controller, std::uint64_t seed,
-                           const std::vector<ObjectiveTerm>& terms) {
+                           const std::vector<ObjectiveTerm>& terms, sim::RunResult* scratch) {
   Realisation out;
   const scenario::RunSetup setup = s.Realize(controller, seed);
-  const sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
+  setup.simulator->RunInto(setup.initial_state, setup.seed, scratch);
+  const sim::RunResult& r = *scratch;
   const double duration = setup.simulator->config().duration;
   if (r.status != sim::RunStatus::kReachedEnd) {
     out.feasible = false;
@@ -102,12 +109,13 @@ Realisation RunRealisation(const scenario::Scenario& s, std::size_t controller, 
 /// Realisation k of point p of a batch, laid out p * seeds + k.
 std::vector<Evaluation> EvaluateBatch(const scenario::ScenarioSpec& spec, const scenario::VectorArchive& archive,
                                       const std::vector<Eigen::VectorXd>& points, const TuneOptions& o,
-                                      double penalty, unsigned threads) {
+                                      double penalty, Scratch* scratch) {
+  const auto threads = static_cast<unsigned>(scratch->size());
   const std::size_t seeds = static_cast<std::size_t>(o.seeds);
   std::vector<std::shared_ptr<const scenario::Scenario>> built(points.size());
   std::vector<std::string> build_error(points.size());
   // Building validates the edited spec (a gain the controller refuses makes the point infeasible).
-  ParallelFor(points.size(), threads, [&](std::size_t p) {
+  ParallelFor(points.size(), threads, [&](std::size_t p, unsigned) {
     try {
       scenario::ScenarioSpec s = spec;
       archive.Set(points[p], &s);
@@ -117,11 +125,11 @@ std::vector<Evaluation> EvaluateBatch(const scenario::ScenarioSpec& spec, const 
     }
   });
   std::vector<Realisation> runs(points.size() * seeds);
-  ParallelFor(runs.size(), threads, [&](std::size_t j) {
+  ParallelFor(runs.size(), threads, [&](std::size_t j, unsigned w) {
     const std::size_t p = j / seeds, k = j % seeds;
     if (!built[p]) return;
     try {
-      runs[j] = RunRealisation(*built[p], o.controller, spec.seed + k, o.objective);
+      runs[j] = RunRealisation(*built[p], o.controller, spec.seed + k, o.objective, &(*scratch)[w]);
     } catch (const Error& e) {
       runs[j].feasible = false;
       runs[j].fraction = 0.0;
@@ -224,7 +232,8 @@ std::vector<scenario::VectorArchive::Field> ParseParameters(std::string_view tex
 
 Evaluation EvaluateScenario(const scenario::ScenarioSpec& spec, const scenario::VectorArchive& archive,
                             const Eigen::VectorXd& x, const TuneOptions& options, double penalty) {
-  return EvaluateBatch(spec, archive, {x}, options, penalty, 1).front();
+  Scratch scratch(1);
+  return EvaluateBatch(spec, archive, {x}, options, penalty, &scratch).front();
 }
 
 TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) {
@@ -244,6 +253,7 @@ TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) 
     }
   }
   out.threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  Scratch scratch(out.threads);
 
   // The metric names are checked on the initial run, which must be feasible.
   const scenario::Scenario initial = scenario::Scenario::FromSpec(spec);
@@ -263,7 +273,7 @@ TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) 
       }
     }
   }
-  out.initial = EvaluateBatch(spec, archive, {out.x0}, options, 0.0, out.threads).front();
+  out.initial = EvaluateBatch(spec, archive, {out.x0}, options, 0.0, &scratch).front();
   if (!out.initial.feasible) {
     throw Error("tune: the objective at the initial values is not defined (" + out.initial.problem +
                 "); the tuner needs a starting point where every realisation reaches its end");
@@ -283,7 +293,7 @@ TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) 
   };
   const BatchObjective f = [&](const std::vector<Eigen::VectorXd>& points) {
     std::vector<double> v;
-    for (const Evaluation& e : EvaluateBatch(spec, archive, points, options, out.penalty, out.threads)) {
+    for (const Evaluation& e : EvaluateBatch(spec, archive, points, options, out.penalty, &scratch)) {
       v.push_back(e.objective);
       if (!e.feasible) ++infeasible;
     }
@@ -298,7 +308,7 @@ TuneResult Tune(const scenario::ScenarioSpec& spec, const TuneOptions& options) 
   out.x = out.run.x;
   out.tuned_spec = spec;
   archive.Set(out.x, &out.tuned_spec);
-  out.tuned = EvaluateBatch(spec, archive, {out.x}, options, out.penalty, out.threads).front();
+  out.tuned = EvaluateBatch(spec, archive, {out.x}, options, out.penalty, &scratch).front();
   const scenario::Scenario tuned = scenario::Scenario::FromSpec(out.tuned_spec);
   const scenario::RunSetup setup = tuned.Realize(options.controller, spec.seed);
   const sim::RunResult r = setup.simulator->Run(setup.initial_state, setup.seed);
