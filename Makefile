@@ -36,11 +36,12 @@ test-sanitize: deps
 
 # libFuzzer harnesses (fuzz/, docs/fuzzing.md): clang builds the library with ASan + UBSan and
 # coverage instrumentation into build-fuzz/. `make fuzz` runs every harness FUZZ_SECONDS each;
-# `make fuzz-ci` a bounded FUZZ_CI_SECONDS each. A finding fails the target; its input is in
-# build-fuzz/findings/<harness>/. Not part of CI's run.
+# `make fuzz-ci` a bounded FUZZ_CI_SECONDS each with libFuzzer seed FUZZ_CI_SEED (CI runs it after
+# `make test`, .ci/run). A finding fails the target; its input is in build-fuzz/findings/<harness>/.
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_CI_SECONDS ?= 25
+FUZZ_CI_SEED ?= 1
 FUZZ_CXX ?= clang++-14
 FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 deps-fuzz:
@@ -57,7 +58,7 @@ fuzz: fuzz-build
 	bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
 
 fuzz-ci: fuzz-build
-	bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_CI_SECONDS)
+	FUZZ_SEED=$(FUZZ_CI_SEED) bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_CI_SECONDS)
 
 bench: build
 	$(BUILD_DIR)/benchmarks/uvtrack_benchmarks

@@ -66,6 +66,13 @@ max_len() {
   esac
 }
 
+# FUZZ_SEED and FUZZ_RUNS (make fuzz-ci sets both): libFuzzer's random seed and a number of runs
+# per harness, so that a run from the shipped seeds alone (an empty corpus, as in CI) tries the
+# same inputs every time; SECONDS stays the upper bound on each harness's time.
+repeatable=()
+if [ -n "${FUZZ_SEED:-}" ]; then repeatable+=("-seed=$FUZZ_SEED"); fi
+if [ -n "${FUZZ_RUNS:-}" ]; then repeatable+=("-runs=$FUZZ_RUNS"); fi
+
 failed=()
 for h in "${HARNESSES[@]}"; do
   seeds "$h"
@@ -79,7 +86,7 @@ for h in "${HARNESSES[@]}"; do
   # over 1 GiB is a finding too. UBSan reports abort (-fno-sanitize-recover in the build flags).
   if ! ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1} \
     UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
-    "$FUZZ_DIR/fuzz/${h}_fuzzer" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
+    "$FUZZ_DIR/fuzz/${h}_fuzzer" -max_total_time="$SECONDS_EACH" "${repeatable[@]}" -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=1024 -max_len="$(max_len "$h")" -print_final_stats=1 \
     -artifact_prefix="$findings/" "${dirs[@]}" > "$FUZZ_DIR/$h.log" 2>&1; then
     failed+=("$h")

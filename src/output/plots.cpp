@@ -486,7 +486,7 @@ class GnuplotQueue {
     for (const auto& img : images) {
       const bool png = img.extension() == ".png";
       // Measured on the 2000-s run's figures: a PNG (pngcairo) costs about twice an SVG, and
-      // both grow with the curves drawn (about 2400 points each).
+      // both grow with the curves drawn (1200-2400 points each).
       jobs_.push_back({dir, script, png ? "png" : "svg", img, (png ? 2.0 : 1.0) * (2.0 + static_cast<double>(curves))});
     }
   }
@@ -597,7 +597,6 @@ std::vector<std::string> Prefixed(std::string_view prefix, const std::array<std:
 std::string PathBody(const PlotOptions& o, Figure f, const std::vector<Run>& runs, const std::vector<bool>& refs,
                      const DataColumns& data) {
   std::string s = "  reset\n  set datafile columnheaders\n  set grid\n  set key outside right top box\n";
-  std::string x, y, z;  // gnuplot using columns
   std::vector<Curve> curves;
   if (f == Figure::kPath3d) {
     s += "  set title " + Gp(FigureTitle(o, "3-D path (NED, depth down)")) + " noenhanced\n";
