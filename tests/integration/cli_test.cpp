@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <initializer_list>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -1140,7 +1141,14 @@ TEST_F(CliTest, LongRunsStreamTheLogWithBoundedMemory) {
   ASSERT_NE(at, std::string::npos) << metrics;
   const double peak = std::stod(metrics.substr(at + 16));
   EXPECT_GT(peak, 1.0);
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer (`make test-sanitize`, which builds this CLI too) the resident memory
+  // includes ASan's shadow memory and its quarantine of freed blocks (256 MB by default; 399 MiB
+  // peak measured there): the bound is the normal build's, checked there.
+  std::cout << "[ note     ] peak " << peak << " MiB under AddressSanitizer, bound not checked\n";
+#else
   EXPECT_LT(peak, 100.0) << "the whole log would be ~190 MB";
+#endif
   EXPECT_EQ(LastValue(Out() / "log.csv", "t"), 2000.0);
   EXPECT_GT(fs::file_size(Out() / "log.csv"), 100'000'000u);
 }
