@@ -29,7 +29,7 @@ SAN_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 test-sanitize: deps
 	@cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUVTRACK_BUILD_TESTS=ON \
 	  -DUVTRACK_BUILD_EXAMPLES=OFF -DUVTRACK_BUILD_BENCHMARKS=OFF -DUVTRACK_WITH_PYTHON=OFF -DUVTRACK_WITH_MPI=OFF \
-	  "-DCMAKE_CXX_FLAGS=$(SAN_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SAN_FLAGS)" > /dev/null
+	  -DUVTRACK_TEST_TIMEOUT=3000 "-DCMAKE_CXX_FLAGS=$(SAN_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SAN_FLAGS)" > /dev/null
 	@cmake --build $(SAN_DIR) -j $(JOBS)
 	cd $(SAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)

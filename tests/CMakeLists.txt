@@ -17,7 +17,10 @@ target_compile_definitions(uvtrack_tests PRIVATE
   UVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   UVTRACK_CLI="$<TARGET_FILE:uvtrack_cli>")
 add_dependencies(uvtrack_tests uvtrack_cli)
-gtest_discover_tests(uvtrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Time limit per gtest test (s). `make test-sanitize` raises it: ASan + UBSan slow the long studies
+# several-fold (StudyJhu: 59 s in Release, over 300 s under the sanitizers).
+set(UVTRACK_TEST_TIMEOUT 300 CACHE STRING "ctest time limit of each gtest test, s")
+gtest_discover_tests(uvtrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${UVTRACK_TEST_TIMEOUT})
 
 # The exported package: install into a temporary prefix and build a find_package(uvtrack) consumer.
 add_test(NAME package.find_package_consumer
