@@ -190,7 +190,7 @@ StudyOutcome Reproduce(const std::string& name, const fs::path& out_dir, const S
   out.diverged_runs = content.diverged_runs;
   out.wall_seconds = wall;
   out.simulations = progress.runs;
-  out.simulated_seconds = progress.started_s;
+  out.simulated_seconds = progress.simulated_s;  // every started run has finished here
 
   output::Json j = output::Json::Object();
   j.Set("study", name);

@@ -66,10 +66,7 @@ sim::RunResult CountedRun(const StudyContext& ctx, const scenario::RunSetup& set
   std::ostream* os = ctx.options != nullptr ? ctx.options->progress : nullptr;
   StudyProgress* p = ctx.progress;
   const double duration = setup.simulator->config().duration;
-  if (p != nullptr) {
-    ++p->runs;
-    p->started_s += duration;
-  }
+  if (p != nullptr) ++p->runs;
   if (os != nullptr) {
     *os << "  " << ctx.study << ": ";
     if (p != nullptr) *os << StudyProgressText(*p) << ": ";

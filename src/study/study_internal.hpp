@@ -20,7 +20,6 @@ struct StudyProgress {
   std::size_t runs = 0;             ///< runs started
   std::size_t failed = 0;           ///< finished runs that did not reach their end
   double simulated_s = 0.0;         ///< planned durations of the runs finished so far
-  double started_s = 0.0;           ///< planned durations of the runs started so far
   std::size_t planned_runs = 0;     ///< StudyInfo::planned_runs (0: unknown)
   double planned_simulated_s = 0.0;  ///< StudyInfo::planned_simulated_s
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
