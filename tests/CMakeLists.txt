@@ -23,8 +23,11 @@ set(UVTRACK_TEST_TIMEOUT 300 CACHE STRING "ctest time limit of each gtest test, 
 gtest_discover_tests(uvtrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${UVTRACK_TEST_TIMEOUT})
 
 # The exported package: install into a temporary prefix and build a find_package(uvtrack) consumer.
+# The consumer is compiled and linked with this build's compiler and flags: a library built with
+# sanitizers (make test-sanitize) needs its consumer linked with the same -fsanitize options.
 add_test(NAME package.find_package_consumer
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 400)
 
 # Every registry refuses at compile time a type in its variant without a Registration. For each,
