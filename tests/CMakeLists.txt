@@ -75,7 +75,8 @@ set_tests_properties(browser.html_reports PROPERTIES TIMEOUT 300)
 
 # A distributed campaign under a real Open MPI job (docs/campaigns.md "Distributed campaigns"):
 # `mpiexec -n 2 --oversubscribe` gives the single-process rows, reports a bad file once, and resumes
-# after its ranks are killed with SIGKILL. Registered when the CLI is built with MPI.
+# after its ranks are killed with SIGKILL; SIGTERM to one worker rank interrupts the whole campaign.
+# Registered when the CLI is built with MPI.
 if(UVTRACK_MPI)
   add_test(NAME mpi.campaign
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/campaign_mpi.sh $<TARGET_FILE:uvtrack_cli> ${PROJECT_SOURCE_DIR}

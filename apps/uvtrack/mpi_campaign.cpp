@@ -6,13 +6,17 @@
 // Protocol (MPI_COMM_WORLD, rank 0 <-> rank k > 0):
 //   k -> 0  kTagHello      (empty)          k is free: give it a run
 //   k -> 0  kTagResult     EncodeRunRecord  a finished run; k is free again
-//   k -> 0  kTagCancelled  (empty)          k's run was cut short by a signal; nothing to store
+//   k -> 0  kTagCancelled  signal number    k's run was cut short by a signal; nothing to store
 //   k -> 0  kTagError      message          k failed outside a run (e.g. writing a log)
 //   0 -> k  kTagJob        int64            the next run index, or -1: no more work, k stops
 // Every message from k is answered by exactly one kTagJob, and k stops at its first -1, so rank 0
 // knows every worker has stopped once it has sent size - 1 of them.
+// A signal to one rank interrupts the whole campaign: rank 0 takes a worker's kTagCancelled as
+// its own cancellation by that signal (the same stop, database state and exit status as Ctrl-C or
+// SIGTERM on rank 0), and the signalled worker exits with 128 + its signal.
 #include "mpi_campaign.hpp"
 
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -122,6 +126,19 @@ std::string ReceiveBytes(const MPI_Status& probed) {
   return buf;
 }
 
+/// The signal number a kTagCancelled carries (decimal), or 0 when it is not one.
+int ParseSignal(const std::string& bytes) {
+  if (bytes.empty() || bytes.size() > 3) return 0;
+  int v = 0;
+  for (const char ch : bytes) {
+    if (ch < '0' || ch > '9') return 0;
+    v = v * 10 + (ch - '0');
+  }
+  return v < 128 ? v : 0;
+}
+
+const char* SignalName(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "?"; }
+
 /// Rank 0's view of the other ranks.
 class MpiRemoteWorkers final : public campaign::RemoteWorkers {
  public:
@@ -154,13 +171,18 @@ class MpiRemoteWorkers final : public campaign::RemoteWorkers {
           Reply(src, next());
           break;
         }
-        case kTagCancelled:
+        case kTagCancelled: {
           Reply(src, std::nullopt);
-          if (!CancelRequested()) {
-            throw Error("rank " + std::to_string(src) + " was stopped by a signal; its run is not stored: run the same "
-                        "command again to resume");
+          if (CancelRequested()) break;  // the same interruption reached this rank too
+          const int sig = ParseSignal(bytes);
+          if (sig <= 0) {
+            throw Error("rank " + std::to_string(src) + " reported a cancelled run without a valid signal number");
           }
+          std::cerr << "rank " << src << " was stopped by signal " << sig << " (" << SignalName(sig)
+                    << "): stopping the campaign\n";
+          RequestCancel(sig);
           break;
+        }
         case kTagError:
           Reply(src, std::nullopt);
           throw Error("rank " + std::to_string(src) + ": " + bytes);
@@ -212,7 +234,8 @@ void Serve(const campaign::Plan& plan, const CampaignCommand& cmd) {
       const std::optional<campaign::RunRecord> rec =
           campaign::SimulateRun(plan, static_cast<std::size_t>(job), &scratch, log_dir);
       if (!rec) {
-        MPI_Send(nullptr, 0, MPI_BYTE, 0, kTagCancelled, MPI_COMM_WORLD);
+        const std::string sig = std::to_string(CancelSignal());
+        MPI_Send(sig.data(), static_cast<int>(sig.size()), MPI_BYTE, 0, kTagCancelled, MPI_COMM_WORLD);
         continue;
       }
       const std::string bytes = campaign::EncodeRunRecord(*rec);
@@ -278,7 +301,7 @@ int RunCampaignCommandMpi(const CampaignCommand& cmd, bool quiet) {
 
   if (rank != 0) {
     Serve(*plan, cmd);
-    return 0;
+    return CancelRequested() ? 128 + CancelSignal() : 0;
   }
   if (!quiet) {
     std::cerr << "MPI: " << mpi.size() << " processes; rank 0 writes " << campaign::DatabasePath(cmd.out_dir).string()

@@ -8,6 +8,9 @@
 # 3. campaigns/monte_carlo_400.yaml under mpiexec, both ranks killed with SIGKILL once some runs are
 #    stored, then the same command again: it resumes, and the final database has every run exactly
 #    once and equals the single-process run of the same campaign.
+# 4. The same campaign under mpiexec with SIGTERM sent to rank 1 alone mid-way: rank 0 stops the
+#    campaign as interrupted (exit 143, names rank 1 and the signal, session `interrupted`), and the
+#    same command resumes to the single-process rows.
 set -uo pipefail
 CLI=$1
 SRC=$2
@@ -101,8 +104,45 @@ if [ -z "$before" ] || [ "$before" -lt "$stored" ] || [ "$before" -ge 400 ]; the
 fi
 compare_db "$OUT/mc_single/campaign.sqlite" "$OUT/mc_mpi/campaign.sqlite" || fail "resumed MPI database differs from the single-process one"
 
+# ---- 4. SIGTERM to the worker rank alone ----
+# Which child of mpiexec is rank 1: Open MPI puts the rank in each process's environment.
+rank_pid() {
+  for p in $(pgrep -P "$1"); do
+    if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then echo "$p"; fi
+  done
+}
+"${MPI[@]}" "$CLI" campaign campaigns/monte_carlo_400.yaml --out "$OUT/mc_term" --no-plots -q > /dev/null 2> "$OUT/mc_term.err" &
+launcher=$!
+stored=0
+for _ in $(seq 1 600); do
+  sleep 0.05
+  stored=$(python3 -c "import sqlite3,sys; print(sqlite3.connect('file:$OUT/mc_term/campaign.sqlite?mode=ro', uri=True).execute('SELECT count(*) FROM runs').fetchone()[0])" 2> /dev/null || echo 0)
+  [ "$stored" -ge 30 ] && break
+done
+worker=$(rank_pid "$launcher" 1)
+[ -n "$worker" ] && kill -TERM "$worker"
+wait "$launcher"
+rc=$?
+echo "sent SIGTERM to rank 1 (pid $worker) with $stored runs stored; mpiexec exit $rc"
+if [ -z "$worker" ] || [ "$stored" -lt 30 ] || [ "$stored" -ge 400 ]; then
+  fail "could not signal rank 1 mid-way (pid '$worker', $stored runs stored)"
+else
+  [ "$rc" -ne 0 ] || fail "SIGTERM to rank 1: mpiexec exit 0"
+  grep -q "rank 1 was stopped by signal 15 (SIGTERM): stopping the campaign" "$OUT/mc_term.err" \
+    || fail "SIGTERM to rank 1: rank 0 does not say so ($(head -3 "$OUT/mc_term.err"))"
+  grep -q "interrupted by signal 15 (SIGTERM): stopped with [0-9]* of 400 runs" "$OUT/mc_term.err" \
+    || fail "SIGTERM to rank 1: no interruption summary ($(tail -3 "$OUT/mc_term.err"))"
+  grep -q "Exit code: *143" "$OUT/mc_term.err" \
+    || fail "SIGTERM to rank 1: no rank exited 143 ($(grep -i 'exit code' "$OUT/mc_term.err"))"
+  status=$(python3 -c "import sqlite3; print(sqlite3.connect('file:$OUT/mc_term/campaign.sqlite?mode=ro', uri=True).execute('SELECT outcome FROM sessions ORDER BY id DESC').fetchone()[0])")
+  [ "$status" = interrupted ] || fail "SIGTERM to rank 1: the session is '$status', expected 'interrupted'"
+fi
+"${MPI[@]}" "$CLI" campaign campaigns/monte_carlo_400.yaml --out "$OUT/mc_term" --no-plots > "$OUT/mc_term_resume.out" 2> "$OUT/mc_term_resume.err" \
+  || fail "MPI campaign resumed after SIGTERM to rank 1: exit $? ($(tail -5 "$OUT/mc_term_resume.err"))"
+compare_db "$OUT/mc_single/campaign.sqlite" "$OUT/mc_term/campaign.sqlite" || fail "database resumed after SIGTERM to rank 1 differs from the single-process one"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures check(s) failed; outputs in $OUT" >&2
   exit 1
 fi
-echo "distributed campaign: same rows as one process, bad input reported once, resume after SIGKILL: ok"
+echo "distributed campaign: same rows as one process, bad input reported once, resume after SIGKILL, SIGTERM to one rank interrupts: ok"
