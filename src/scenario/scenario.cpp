@@ -614,8 +614,9 @@ std::vector<std::string> Scenario::EffectSummary() const {
     out.push_back("faults: " + fs);
   }
   out.push_back("current: " + std::string(impl_->environment->current().type()));
-  const std::size_t n_dist = s.environment.disturbances.size();
-  out.push_back("disturbances: " + (n_dist == 0 ? std::string("none") : std::to_string(n_dist) + " term(s)"));
+  std::string ds;
+  for (const auto& d : impl_->environment->disturbances()) ds += (ds.empty() ? "" : ", ") + std::string(d->type());
+  out.push_back("disturbances: " + (ds.empty() ? std::string("none") : ds));
   if (s.perturbation && !s.perturbation->parameters.empty()) {
     std::string ps;
     for (const auto& p : s.perturbation->parameters) ps += (ps.empty() ? "" : ", ") + p;

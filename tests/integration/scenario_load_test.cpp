@@ -180,7 +180,7 @@ TEST(ScenarioLoad, EffectSummaryEchoesEveryEffectOnOrOff) {
                            "actuation: {type: generalized_force}\n")
                       .EffectSummary();
   for (const char* l : {"locked DOFs: roll", "actuation: generalized_force", "current: constant",
-                        "disturbances: 1 term(s)", "plant perturbation: +-10 % on added_mass, damping.linear"}) {
+                        "disturbances: term", "plant perturbation: +-10 % on added_mass, damping.linear"}) {
     EXPECT_TRUE(has(on, l)) << l;
   }
 }
