@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <numbers>
 
 #include "uvtrack/common/error.hpp"
 
@@ -186,6 +188,160 @@ Vector6 GaussMarkovDisturbance::Force(const DisturbanceInput& in, const Disturba
   Vector6 f = Vector6::Zero();
   if (!window_.contains(in.t)) return f;
   f[static_cast<int>(p_.dof)] = static_cast<const State*>(state)->b;
+  return f;
+}
+
+// ---------------------------------------------------------------- waves
+
+double JonswapSpectrum(double omega, double significant_height, double peak_omega, double gamma) {
+  if (!(omega > 0.0)) return 0.0;
+  const double r = peak_omega / omega;
+  const double r4 = (r * r) * (r * r);
+  // S_PM = 5/16 H_s^2 omega_p^4 omega^-5 exp(-5/4 (omega_p / omega)^4)
+  const double s_pm = 5.0 / 16.0 * significant_height * significant_height * r4 / omega * std::exp(-1.25 * r4);
+  if (gamma == 1.0) return s_pm;
+  const double sigma = omega <= peak_omega ? 0.07 : 0.09;
+  const double x = (omega - peak_omega) / (sigma * peak_omega);
+  return (1.0 - 0.287 * std::log(gamma)) * s_pm * std::pow(gamma, std::exp(-0.5 * x * x));
+}
+
+namespace {
+
+void RequirePositive(const std::string& key, double v, const std::string& what) {
+  if (!(v > 0.0) || !std::isfinite(v)) throw Error::ForKey(key, what);
+}
+
+/// A uniform draw in [0, 1) from the top 53 bits (the same on every standard library).
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// The integrals along the axis of a prolate spheroid of semi-length a, times e^s:
+///   I = e^s int_{-a}^{a} (1 - x^2/a^2) e^{kappa x} dx = 4 a e^s f(u),
+///   J = e^s int_{-a}^{a} x (1 - x^2/a^2) e^{kappa x} dx = dI/dkappa = 4 a^2 e^s f'(u),
+/// u = kappa a, f(u) = (u cosh u - sinh u) / u^3 (docs/environment.md §3.3). e^s is folded into the
+/// exponentials so that e^{-k d} cosh(u) does not overflow for short waves on a long body.
+void AxisIntegrals(std::complex<double> u, double s, double a, std::complex<double>* I, std::complex<double>* J) {
+  if (std::abs(u) < 0.05) {
+    // Taylor series of f and f' (the closed forms cancel for small u).
+    const std::complex<double> u2 = u * u;
+    const double es = std::exp(s);
+    *I = 4.0 * a * es * (1.0 / 3.0 + u2 * (1.0 / 30.0 + u2 * (1.0 / 840.0 + u2 / 45360.0)));
+    *J = 4.0 * a * a * es * u * (1.0 / 15.0 + u2 * (1.0 / 210.0 + u2 / 7560.0));
+    return;
+  }
+  const std::complex<double> ep = std::exp(u + s), em = std::exp(-u + s);
+  const std::complex<double> ch = 0.5 * (ep + em), sh = 0.5 * (ep - em);
+  const std::complex<double> u2 = u * u;
+  *I = 4.0 * a * (u * ch - sh) / (u2 * u);
+  *J = 4.0 * a * a * (u2 * sh - 3.0 * u * ch + 3.0 * sh) / (u2 * u2);
+}
+
+}  // namespace
+
+WaveDisturbance::WaveDisturbance(const WaveDisturbanceParams& p) : p_(p) {
+  RequirePositive("significant_height", p_.significant_height, "the significant wave height must be > 0 m (e.g. 1.5)");
+  RequirePositive("peak_period", p_.peak_period, "the peak period must be > 0 s (e.g. 8)");
+  if (!(p_.gamma >= 1.0 && p_.gamma <= 7.0)) {
+    throw Error::ForKey("gamma", "the JONSWAP peak enhancement must be in [1, 7] (1: Pierson-Moskowitz, 3.3: "
+                                 "the JONSWAP mean; outside, DNV-RP-C205's normalisation 1 - 0.287 ln(gamma) fails)");
+  }
+  RequireFinite("direction", p_.direction);
+  if (p_.components < 1 || p_.components > 2000) {
+    throw Error::ForKey("components", "the number of harmonics must be in 1 .. 2000 (e.g. 40)");
+  }
+  const double wp = 2.0 * std::numbers::pi / p_.peak_period;
+  omega_min_ = p_.omega_min.value_or(0.5 * wp);
+  omega_max_ = p_.omega_max.value_or(3.0 * wp);
+  RequirePositive("omega_min", omega_min_, "the lowest wave frequency must be > 0 rad/s");
+  if (!(omega_max_ > omega_min_) || !std::isfinite(omega_max_)) {
+    throw Error::ForKey("omega_max", "the highest wave frequency must be finite and above omega_min (" +
+                                         std::to_string(omega_min_) + " rad/s)");
+  }
+  RequirePositive("diameter", p_.diameter, "the body diameter must be > 0 m");
+  RequirePositive("gravity", p_.gravity, "gravity must be > 0 m/s^2 (e.g. 9.81)");
+  // Strip theory with the long-wave section forces needs sections small against the wavelength.
+  const double kb = omega_max_ * omega_max_ / p_.gravity * 0.5 * p_.diameter;
+  if (kb > 1.0) {
+    throw Error::ForKey("omega_max", "the shortest waves (k = omega_max^2 / g) give k b = " + std::to_string(kb) +
+                                         " for the body radius b: the model needs k b <= 1 (sections small against "
+                                         "the wavelength); lower omega_max");
+  }
+  if (!(p_.length > p_.diameter) || !std::isfinite(p_.length)) {
+    throw Error::ForKey("length", "the body length must be finite and longer than its diameter (a prolate spheroid)");
+  }
+  for (int i = 0; i < 3; ++i) RequireFinite("center", p_.center[i]);
+  if (!(p_.inertia_coefficient >= 1.0 && p_.inertia_coefficient <= 2.0)) {
+    throw Error::ForKey("inertia_coefficient",
+                        "the transverse inertia coefficient must be in [1, 2] (1: Froude-Krylov only, 2: with the "
+                        "added mass of a circular section)");
+  }
+  RequirePositive("density", p_.density, "the water density must be > 0 kg/m^3 (e.g. 1025)");
+  window_ = CheckedWindow(p_.t_start, p_.t_end);
+}
+
+std::unique_ptr<DisturbanceState> WaveDisturbance::CreateState(std::uint64_t seed) const {
+  auto s = std::make_unique<State>();
+  std::mt19937_64 rng(seed);
+  const auto n = static_cast<std::size_t>(p_.components);
+  const double dw = (omega_max_ - omega_min_) / static_cast<double>(n);
+  const double wp = 2.0 * std::numbers::pi / p_.peak_period;
+  s->amplitude.resize(n);
+  s->omega.resize(n);
+  s->k.resize(n);
+  s->phase.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = omega_min_ + (static_cast<double>(i) + Uniform01(rng)) * dw;
+    s->omega[i] = w;
+    s->k[i] = w * w / p_.gravity;
+    s->amplitude[i] = std::sqrt(2.0 * JonswapSpectrum(w, p_.significant_height, wp, p_.gamma) * dw);
+    s->phase[i] = 2.0 * std::numbers::pi * Uniform01(rng);
+  }
+  return s;
+}
+
+double WaveDisturbance::Elevation(double t, double north, double east, const State& s) const {
+  const double xb = north * std::cos(p_.direction) + east * std::sin(p_.direction);
+  double z = 0.0;
+  for (std::size_t i = 0; i < s.omega.size(); ++i) {
+    z += s.amplitude[i] * std::cos(s.k[i] * xb - s.omega[i] * t + s.phase[i]);
+  }
+  return z;
+}
+
+Vector6 WaveDisturbance::Force(const DisturbanceInput& in, const DisturbanceState* state) const {
+  Vector6 f = Vector6::Zero();
+  if (!window_.contains(in.t)) return f;
+  const auto& s = *static_cast<const State*>(state);
+  const double cb = std::cos(p_.direction), sb = std::sin(p_.direction);
+  const Vector3 c_N = in.p_N + in.R_NB * p_.center;
+  const Vector3 axis = in.R_NB.col(0);  // body x in NED
+  const double along = axis.x() * cb + axis.y() * sb;  // the axis along the propagation direction
+  const double depth = std::max(c_N.z(), 0.0);          // below the mean free surface (z = 0)
+  const double xb = c_N.x() * cb + c_N.y() * sb;
+  const double a = 0.5 * p_.length, b = 0.5 * p_.diameter;
+  // The incident fluid acceleration of harmonic i along the axis x (linear deep-water waves):
+  //   a_N(x) = Re{ zeta_a omega^2 e^{-k d(x)} e^{i theta(x)} h },  h = (-i cos beta, -i sin beta, 1),
+  //   theta(x) = k xbar(x) - omega t + phase; along the axis e^{-k d(x) + i theta(x)} =
+  //   e^{-k d_c + i theta_c} e^{kappa x}, kappa = k (i along - axis_down).
+  std::complex<double> sum_f(0.0, 0.0), sum_g(0.0, 0.0);
+  for (std::size_t i = 0; i < s.omega.size(); ++i) {
+    const double k = s.k[i];
+    const double theta = k * xb - s.omega[i] * in.t + s.phase[i];
+    const std::complex<double> u = k * a * std::complex<double>(-axis.z(), along);
+    std::complex<double> I, J;
+    AxisIntegrals(u, -k * depth, a, &I, &J);
+    const std::complex<double> e = s.amplitude[i] * s.omega[i] * s.omega[i] * std::polar(1.0, theta);
+    sum_f += e * I;
+    sum_g += e * J;
+  }
+  const double area = p_.density * std::numbers::pi * b * b;
+  // Re{h z} = (Im z cos beta, Im z sin beta, Re z).
+  const Vector3 F_N = area * Vector3(sum_f.imag() * cb, sum_f.imag() * sb, sum_f.real());
+  const Vector3 G_N = area * Vector3(sum_g.imag() * cb, sum_g.imag() * sb, sum_g.real());
+  const Vector3 cm(1.0, p_.inertia_coefficient, p_.inertia_coefficient);
+  const Vector3 F_B = cm.cwiseProduct(in.R_NB.transpose() * F_N);
+  const Vector3 G_B = cm.cwiseProduct(in.R_NB.transpose() * G_N);  // int x dF along the axis
+  f.head<3>() = F_B;
+  f.tail<3>() = p_.center.cross(F_B) + Vector3::UnitX().cross(G_B);
   return f;
 }
 

@@ -148,6 +148,37 @@ struct DisturbanceRegistration<GaussMarkovDisturbanceParams> {
   }
 };
 
+template <>
+struct DisturbanceRegistration<WaveDisturbanceParams> {
+  static constexpr std::string_view kSummary =
+      "first-order wave excitation of a submerged spheroid in a long-crested JONSWAP sea, deep water, seeded phases";
+  static constexpr std::string_view kDoc = kEnvironmentDoc;
+  static constexpr bool kStochastic = true;
+  static std::shared_ptr<const DisturbanceModel> Build(const WaveDisturbanceParams& p) {
+    return std::make_shared<WaveDisturbance>(p);
+  }
+  static std::vector<DisturbanceExample> Examples() {
+    WaveDisturbanceParams remus;  // a REMUS 100 hull (L 1.6 m, D 0.19 m, Fossen's PVS remus100.py) in a moderate sea
+    remus.significant_height = 1.5;
+    remus.peak_period = 7.0;
+    remus.direction = 0.6;
+    remus.length = 1.6;
+    remus.diameter = 0.19;
+    WaveDisturbanceParams swell;  // Pierson-Moskowitz swell, Froude-Krylov only, off-centre body, in a window
+    swell.significant_height = 2.0;
+    swell.peak_period = 12.0;
+    swell.gamma = 1.0;
+    swell.components = 25;
+    swell.length = 3.0;
+    swell.diameter = 0.4;
+    swell.center = Vector3(0.1, 0.0, -0.02);
+    swell.inertia_coefficient = 1.0;
+    swell.t_start = 1.0;
+    swell.t_end = 4.0;
+    return {{"waves", remus}, {"waves_window", swell}};
+  }
+};
+
 // ---------------------------------------------------------------- the checks over the lists
 
 using CurrentTable = registry::RegistryTable<CurrentRegistration, CurrentSpec>;

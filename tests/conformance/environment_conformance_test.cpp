@@ -197,6 +197,36 @@ std::vector<InvalidDisturbance> InvalidDisturbances() {
   g.t_start = 2.0;
   g.t_end = 1.0;
   v.push_back({"gauss_markov with t_end < t_start", g, "t_end"});
+  WaveDisturbanceParams w;
+  w.significant_height = 1.0;
+  w.peak_period = 8.0;
+  w.length = 1.6;
+  w.diameter = 0.19;
+  WaveDisturbanceParams bad = w;
+  bad.significant_height = 0.0;
+  v.push_back({"waves with H_s = 0", bad, "significant_height"});
+  bad = w;
+  bad.gamma = 0.5;
+  v.push_back({"waves with gamma < 1", bad, "gamma"});
+  bad = w;
+  bad.components = 0;
+  v.push_back({"waves without components", bad, "components"});
+  bad = w;
+  bad.omega_min = 2.0;
+  bad.omega_max = 1.0;
+  v.push_back({"waves with omega_max < omega_min", bad, "omega_max"});
+  bad = w;
+  bad.omega_max = 20.0;  // k b = 3.9 for the 0.19 m body
+  v.push_back({"waves too short for the body", bad, "omega_max"});
+  bad = w;
+  bad.length = 0.1;
+  v.push_back({"waves on an oblate body", bad, "length"});
+  bad = w;
+  bad.inertia_coefficient = 3.0;
+  v.push_back({"waves with C_M > 2", bad, "inertia_coefficient"});
+  bad = w;
+  bad.center = Vector3(0.0, std::nan(""), 0.0);
+  v.push_back({"waves with a NaN centre", bad, "center"});
   return v;
 }
 

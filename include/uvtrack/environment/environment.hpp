@@ -295,6 +295,95 @@ struct GaussMarkovDisturbanceParams {
   }
 };
 
+/// `waves`: first-order wave excitation of a submerged slender body of revolution (a prolate
+/// spheroid) in a long-crested irregular sea, deep water (docs/environment.md §3.3).
+///
+/// Sea: the JONSWAP spectrum in the form of DNV-RP-C205 (2010) §3.5.5 (Pierson-Moskowitz for
+/// gamma = 1) of significant height H_s and peak period T_p, cut to [omega_min, omega_max] and
+/// split into `components` harmonics, one per equal frequency bin at a seeded random frequency
+/// inside it, with amplitude sqrt(2 S(omega_i) d_omega) and a seeded random phase; they travel
+/// towards `direction` (rad from north, as the current's beta). z = 0 of NED is the mean free
+/// surface; k = omega^2 / g.
+/// Loads: linear potential-flow excitation by strip theory along the body axis: per unit length
+/// rho S(x) (1 along the axis, inertia_coefficient across it) times the incident-wave fluid
+/// acceleration at the axis, S(x) = pi b^2 (1 - x^2/a^2), a = length/2, b = diameter/2, the
+/// spheroid centred at `center` (body frame, m) and aligned with body x. The integrals along the
+/// axis are closed-form. Moments about the body origin. Zero outside [t_start, t_end).
+struct WaveDisturbanceParams {
+  static constexpr std::string_view kType = "waves";
+  double significant_height = 0.0;  ///< H_s, m (> 0)
+  double peak_period = 0.0;         ///< T_p, s (> 0)
+  double gamma = 3.3;               ///< JONSWAP peak enhancement, [1, 7] (1: Pierson-Moskowitz)
+  double direction = 0.0;           ///< propagation direction (towards), rad from north
+  int components = 40;              ///< harmonics, 1 .. 2000
+  std::optional<double> omega_min;  ///< rad/s; default 0.5 * 2 pi / T_p
+  std::optional<double> omega_max;  ///< rad/s; default 3 * 2 pi / T_p
+  double length = 0.0;              ///< body length 2a, m (> diameter)
+  double diameter = 0.0;            ///< body diameter 2b, m (> 0)
+  Vector3 center = Vector3::Zero();  ///< spheroid centre in the body frame, m
+  double inertia_coefficient = 2.0;  ///< C_M across the axis: 1 = Froude-Krylov only, 2 = + circle's added mass
+  double density = 1025.0;          ///< kg/m^3
+  double gravity = 9.81;            ///< m/s^2
+  double t_start = 0.0;             ///< s
+  std::optional<double> t_end{};    ///< s, > t_start; none = never
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("significant_height", &significant_height, kRequired);
+    a->Visit("peak_period", &peak_period, kRequired);
+    a->Visit("gamma", &gamma);
+    a->Visit("direction", &direction);
+    a->Visit("components", &components);
+    a->Visit("omega_min", &omega_min);
+    a->Visit("omega_max", &omega_max);
+    a->Visit("length", &length, kRequired);
+    a->Visit("diameter", &diameter, kRequired);
+    a->Visit("center", &center);
+    a->Visit("inertia_coefficient", &inertia_coefficient);
+    a->Visit("density", &density);
+    a->Visit("gravity", &gravity);
+    a->Visit("t_start", &t_start);
+    a->Visit("t_end", &t_end);
+  }
+};
+
+/// The JONSWAP spectral density S(omega), m^2 s (DNV-RP-C205 (2010) eq. 3.5.5.1-3.5.5.4):
+///   S = A_g S_PM(omega) gamma^exp(-(omega - omega_p)^2 / (2 sigma^2 omega_p^2)),
+///   S_PM = 5/16 H_s^2 omega_p^4 omega^-5 exp(-5/4 (omega / omega_p)^-4), A_g = 1 - 0.287 ln(gamma),
+///   sigma = 0.07 for omega <= omega_p, 0.09 above. 0 for omega <= 0.
+double JonswapSpectrum(double omega, double significant_height, double peak_omega, double gamma);
+
+/// A WaveDisturbanceParams. Throws Error::ForKey: "significant_height", "peak_period" (not > 0),
+/// "gamma" (outside [1, 7]), "components" (outside 1 .. 2000), "omega_min" (not > 0), "omega_max"
+/// (not > omega_min, or k b > 1 at omega_max: sections not small against the wavelength), "length"
+/// (not > diameter), "diameter" (not > 0), "inertia_coefficient" (outside [1, 2]), "density",
+/// "gravity" (not > 0), "t_start", "t_end", and the field of any non-finite number.
+class WaveDisturbance final : public DisturbanceModel {
+ public:
+  /// The run's sea: one entry per harmonic.
+  struct State final : DisturbanceState {
+    std::vector<double> amplitude;  ///< zeta_a,i, m
+    std::vector<double> omega;      ///< rad/s
+    std::vector<double> k;          ///< wave number omega^2 / g, rad/m
+    std::vector<double> phase;      ///< rad
+  };
+  explicit WaveDisturbance(const WaveDisturbanceParams& p);
+  std::string_view type() const override { return WaveDisturbanceParams::kType; }
+  std::unique_ptr<DisturbanceState> CreateState(std::uint64_t seed) const override;
+  Vector6 Force(const DisturbanceInput& in, const DisturbanceState* s) const override;
+  ActiveWindow window() const override { return window_; }
+  const WaveDisturbanceParams& params() const { return p_; }
+  double omega_min() const { return omega_min_; }
+  double omega_max() const { return omega_max_; }
+  /// The free-surface elevation of the run's sea at time t and NED (north, east), m (up positive):
+  ///   zeta = sum_i zeta_a,i cos(k_i (n cos beta + e sin beta) - omega_i t + phase_i).
+  double Elevation(double t, double north, double east, const State& s) const;
+
+ private:
+  WaveDisturbanceParams p_;
+  ActiveWindow window_;
+  double omega_min_ = 0.0, omega_max_ = 0.0;
+};
+
 /// A DisturbanceTerm. Throws Error::ForKey: "omega" (< 0), "t_end" (not later than t_start), and
 /// the field of any non-finite number.
 class TermDisturbance final : public DisturbanceModel {

@@ -75,7 +75,8 @@ std::vector<CurrentExample> CurrentExamples();
 // ---------------------------------------------------------------- disturbances
 
 /// Every registered disturbance type, as the struct its configuration is read into.
-using DisturbanceSpec = std::variant<DisturbanceTerm, GaussMarkovDisturbanceParams UVTRACK_DISTURBANCE_PROBE_ALTERNATIVE>;
+using DisturbanceSpec = std::variant<DisturbanceTerm, GaussMarkovDisturbanceParams,
+                                     WaveDisturbanceParams UVTRACK_DISTURBANCE_PROBE_ALTERNATIVE>;
 
 /// The alternative an `environment.disturbances` entry without a `type:` key is read as (and
 /// written as, without the key): the constant + sinusoid term every scenario used before the
