@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "uvtrack/common/error.hpp"
+#include "uvtrack/common/format.hpp"
 
 namespace uvtrack::environment {
 
@@ -228,7 +229,10 @@ void AxisIntegrals(std::complex<double> u, double s, double a, std::complex<doub
     *J = 4.0 * a * a * es * u * (1.0 / 15.0 + u2 * (1.0 / 210.0 + u2 / 7560.0));
     return;
   }
-  const std::complex<double> ep = std::exp(u + s), em = std::exp(-u + s);
+  // e^{s +- u} = e^{s +- Re u} (cos Im u +- i sin Im u): two real exponentials and one sin/cos.
+  const double c = std::cos(u.imag()), sn = std::sin(u.imag());
+  const double mp = std::exp(s + u.real()), mm = std::exp(s - u.real());
+  const std::complex<double> ep(mp * c, mp * sn), em(mm * c, -mm * sn);
   const std::complex<double> ch = 0.5 * (ep + em), sh = 0.5 * (ep - em);
   const std::complex<double> u2 = u * u;
   *I = 4.0 * a * (u * ch - sh) / (u2 * u);
@@ -254,14 +258,14 @@ WaveDisturbance::WaveDisturbance(const WaveDisturbanceParams& p) : p_(p) {
   RequirePositive("omega_min", omega_min_, "the lowest wave frequency must be > 0 rad/s");
   if (!(omega_max_ > omega_min_) || !std::isfinite(omega_max_)) {
     throw Error::ForKey("omega_max", "the highest wave frequency must be finite and above omega_min (" +
-                                         std::to_string(omega_min_) + " rad/s)");
+                                         FormatNumber(omega_min_, 6) + " rad/s)");
   }
   RequirePositive("diameter", p_.diameter, "the body diameter must be > 0 m");
   RequirePositive("gravity", p_.gravity, "gravity must be > 0 m/s^2 (e.g. 9.81)");
   // Strip theory with the long-wave section forces needs sections small against the wavelength.
   const double kb = omega_max_ * omega_max_ / p_.gravity * 0.5 * p_.diameter;
   if (kb > 1.0) {
-    throw Error::ForKey("omega_max", "the shortest waves (k = omega_max^2 / g) give k b = " + std::to_string(kb) +
+    throw Error::ForKey("omega_max", "the shortest waves (k = omega_max^2 / g) give k b = " + FormatNumber(kb, 3) +
                                          " for the body radius b: the model needs k b <= 1 (sections small against "
                                          "the wavelength); lower omega_max");
   }
