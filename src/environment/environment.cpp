@@ -215,23 +215,24 @@ void RequirePositive(const std::string& key, double v, const std::string& what) 
 /// A uniform draw in [0, 1) from the top 53 bits (the same on every standard library).
 double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-/// The integrals along the axis of a prolate spheroid of semi-length a, times e^s:
+/// The integrals along the axis of a prolate spheroid of semi-length a, times es = e^s:
 ///   I = e^s int_{-a}^{a} (1 - x^2/a^2) e^{kappa x} dx = 4 a e^s f(u),
 ///   J = e^s int_{-a}^{a} x (1 - x^2/a^2) e^{kappa x} dx = dI/dkappa = 4 a^2 e^s f'(u),
-/// u = kappa a, f(u) = (u cosh u - sinh u) / u^3 (docs/environment.md §3.3). e^s is folded into the
-/// exponentials so that e^{-k d} cosh(u) does not overflow for short waves on a long body.
-void AxisIntegrals(std::complex<double> u, double s, double a, std::complex<double>* I, std::complex<double>* J) {
+/// u = kappa a, f(u) = (u cosh u - sinh u) / u^3 (docs/environment.md §3.3). e^s multiplies the
+/// exponentials e^{+-Re u} before they are combined, so that e^{-k d} cosh(u) does not overflow
+/// for short waves on a long body (|Re u| <= k a <= length / diameter <= 100 by validation).
+void AxisIntegrals(std::complex<double> u, double es, double a, std::complex<double>* I, std::complex<double>* J) {
   if (std::abs(u) < 0.05) {
     // Taylor series of f and f' (the closed forms cancel for small u).
     const std::complex<double> u2 = u * u;
-    const double es = std::exp(s);
     *I = 4.0 * a * es * (1.0 / 3.0 + u2 * (1.0 / 30.0 + u2 * (1.0 / 840.0 + u2 / 45360.0)));
     *J = 4.0 * a * a * es * u * (1.0 / 15.0 + u2 * (1.0 / 210.0 + u2 / 7560.0));
     return;
   }
-  // e^{s +- u} = e^{s +- Re u} (cos Im u +- i sin Im u): two real exponentials and one sin/cos.
+  // e^{s +- u} = e^s e^{+-Re u} (cos Im u +- i sin Im u): one exponential and one sin/cos.
   const double c = std::cos(u.imag()), sn = std::sin(u.imag());
-  const double mp = std::exp(s + u.real()), mm = std::exp(s - u.real());
+  const double er = std::exp(u.real());
+  const double mp = es * er, mm = es / er;
   const std::complex<double> ep(mp * c, mp * sn), em(mm * c, -mm * sn);
   const std::complex<double> ch = 0.5 * (ep + em), sh = 0.5 * (ep - em);
   const std::complex<double> u2 = u * u;
@@ -269,8 +270,9 @@ WaveDisturbance::WaveDisturbance(const WaveDisturbanceParams& p) : p_(p) {
                                          " for the body radius b: the model needs k b <= 1 (sections small against "
                                          "the wavelength); lower omega_max");
   }
-  if (!(p_.length > p_.diameter) || !std::isfinite(p_.length)) {
-    throw Error::ForKey("length", "the body length must be finite and longer than its diameter (a prolate spheroid)");
+  if (!(p_.length > p_.diameter) || !(p_.length <= 100.0 * p_.diameter)) {
+    throw Error::ForKey("length", "the body length must be longer than its diameter (a prolate spheroid) and at most 100 "
+                                  "diameters");
   }
   for (int i = 0; i < 3; ++i) RequireFinite("center", p_.center[i]);
   if (!(p_.inertia_coefficient >= 1.0 && p_.inertia_coefficient <= 2.0)) {
@@ -326,20 +328,38 @@ Vector6 WaveDisturbance::Force(const DisturbanceInput& in, const DisturbanceStat
   //   a_N(x) = Re{ zeta_a omega^2 e^{-k d(x)} e^{i theta(x)} h },  h = (-i cos beta, -i sin beta, 1),
   //   theta(x) = k xbar(x) - omega t + phase; along the axis e^{-k d(x) + i theta(x)} =
   //   e^{-k d_c + i theta_c} e^{kappa x}, kappa = k (i along - axis_down).
+  // The convective part of the material acceleration Du/Dt = du/dt + (u . grad) u at the centre
+  // (second order in the wave amplitude): with u_i = A_i (cos th_i cos beta, cos th_i sin beta,
+  // -sin th_i), A_i = zeta_i omega_i e^{-k_i d}, (v . grad) u_i = k_i (v_h du_i/dth - v_d u_i), so
+  // it needs only the sums U = sum u_i, P = sum k_i du_i/dth, Q = sum k_i u_i (horizontal along
+  // beta: h, down: d).
   std::complex<double> sum_f(0.0, 0.0), sum_g(0.0, 0.0);
+  double Uh = 0.0, Ud = 0.0, Ph = 0.0, Pd = 0.0, Qh = 0.0, Qd = 0.0;
   for (std::size_t i = 0; i < s.omega.size(); ++i) {
-    const double k = s.k[i];
-    const double theta = k * xb - s.omega[i] * in.t + s.phase[i];
+    const double k = s.k[i], w = s.omega[i];
+    const double theta = k * xb - w * in.t + s.phase[i];
+    const double ct = std::cos(theta), st = std::sin(theta);
+    const double es = std::exp(-k * depth);
     const std::complex<double> u = k * a * std::complex<double>(-axis.z(), along);
     std::complex<double> I, J;
-    AxisIntegrals(u, -k * depth, a, &I, &J);
-    const std::complex<double> e = s.amplitude[i] * s.omega[i] * s.omega[i] * std::polar(1.0, theta);
+    AxisIntegrals(u, es, a, &I, &J);
+    const std::complex<double> e = s.amplitude[i] * w * w * std::complex<double>(ct, st);
     sum_f += e * I;
     sum_g += e * J;
+    const double amp = s.amplitude[i] * w * es;
+    Uh += amp * ct;
+    Ud -= amp * st;
+    Ph -= k * amp * st;
+    Pd -= k * amp * ct;
+    Qh += k * amp * ct;
+    Qd -= k * amp * st;
   }
   const double area = p_.density * std::numbers::pi * b * b;
   // Re{h z} = (Im z cos beta, Im z sin beta, Re z).
-  const Vector3 F_N = area * Vector3(sum_f.imag() * cb, sum_f.imag() * sb, sum_f.real());
+  const double conv_h = Uh * Ph - Ud * Qh, conv_d = Uh * Pd - Ud * Qd;
+  const double volume = 4.0 / 3.0 * a;  // times pi b^2 (in `area`)
+  const Vector3 F_N = area * (Vector3(sum_f.imag() * cb, sum_f.imag() * sb, sum_f.real()) +
+                              volume * Vector3(conv_h * cb, conv_h * sb, conv_d));
   const Vector3 G_N = area * Vector3(sum_g.imag() * cb, sum_g.imag() * sb, sum_g.real());
   const Vector3 cm(1.0, p_.inertia_coefficient, p_.inertia_coefficient);
   const Vector3 F_B = cm.cwiseProduct(in.R_NB.transpose() * F_N);

@@ -1,8 +1,8 @@
 // The `waves` disturbance (docs/environment.md §3.3): the JONSWAP spectrum against its known
 // integral, the realised sea against the spectrum, and the excitation force against independent
-// computations of the same model — the long-wave limit (rho V C_M times the fluid acceleration at
-// the centre) and a direct quadrature of the strip integral along the axis — plus the symmetries of
-// head and beam seas.
+// computations of the same model — the long-wave limit (rho V C_M times the fluid's material
+// acceleration at the centre) and a direct quadrature of the strip integral along the axis plus
+// the convective term by finite differences — plus the symmetries of head and beam seas.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,7 +53,34 @@ Vector3 FluidAcceleration(const WaveDisturbanceParams& p, const WaveDisturbance:
   return a;
 }
 
-/// The strip integral of the model by composite Simpson quadrature along the axis (n even).
+/// The incident flow's velocity at a NED point (the potential's gradient, written out).
+Vector3 FluidVelocity(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
+  const double cb = std::cos(p.direction), sb = std::sin(p.direction);
+  Vector3 v = Vector3::Zero();
+  for (std::size_t i = 0; i < s.omega.size(); ++i) {
+    const double w = s.omega[i], k = s.k[i];
+    const double theta = k * (x.x() * cb + x.y() * sb) - w * t + s.phase[i];
+    const double amp = s.amplitude[i] * w * std::exp(-k * x.z());
+    v += amp * Vector3(std::cos(theta) * cb, std::cos(theta) * sb, -std::sin(theta));
+  }
+  return v;
+}
+
+/// The convective acceleration (u . grad) u = grad |u|^2 / 2 (irrotational flow) by central
+/// differences of |u|^2 (independent of the model's closed form).
+Vector3 ConvectiveAcceleration(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t,
+                               const Vector3& x) {
+  const double h = 1e-4;
+  Vector3 g;
+  for (int j = 0; j < 3; ++j) {
+    const Vector3 d = h * Vector3::Unit(j);
+    g[j] = (FluidVelocity(p, s, t, x + d).squaredNorm() - FluidVelocity(p, s, t, x - d).squaredNorm()) / (4.0 * h);
+  }
+  return g;
+}
+
+/// The strip integral of the model by composite Simpson quadrature along the axis (n even), plus
+/// the convective term rho V C R^T (u . grad) u at the centre.
 Vector6 StripQuadrature(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, const DisturbanceInput& in,
                         int n) {
   const double a = 0.5 * p.length, b = 0.5 * p.diameter;
@@ -70,7 +97,13 @@ Vector6 StripQuadrature(const WaveDisturbanceParams& p, const WaveDisturbance::S
     f.head<3>() += w * dF;
     f.tail<3>() += w * r_B.cross(dF);
   }
-  return f * (h / 3.0);
+  f *= h / 3.0;
+  const double volume = 4.0 / 3.0 * kPi * a * b * b;
+  const Vector3 c_N = in.p_N + in.R_NB * p.center;
+  const Vector3 conv = p.density * volume * cm.cwiseProduct(in.R_NB.transpose() * ConvectiveAcceleration(p, s, in.t, c_N));
+  f.head<3>() += conv;
+  f.tail<3>() += p.center.cross(conv);
+  return f;
 }
 
 TEST(WaveSpectrum, PiersonMoskowitzIntegratesToHsSquaredOver16) {
@@ -138,7 +171,7 @@ TEST(WaveDisturbance, TheRealisedSeaHasTheSpectrumsVariance) {
   }
 }
 
-TEST(WaveDisturbance, SmallBodyFeelsRhoVolumeCmTimesTheFluidAcceleration) {
+TEST(WaveDisturbance, SmallBodyFeelsRhoVolumeCmTimesTheFluidsMaterialAcceleration) {
   for (const double cm : {1.0, 2.0}) {
     WaveDisturbanceParams p = Remus();
     p.length = 0.02;
@@ -153,7 +186,8 @@ TEST(WaveDisturbance, SmallBodyFeelsRhoVolumeCmTimesTheFluidAcceleration) {
       in.p_N = Vector3(1.0 + j, -2.0 * j, 1.5 + 0.2 * j);
       in.R_NB = math::RotationFromEuler(0.1 * j, 0.3 - 0.05 * j, 0.4 * j);
       const Vector6 f = model.Force(in, state.get());
-      const Vector3 a_B = in.R_NB.transpose() * FluidAcceleration(p, StateOf(state), in.t, in.p_N);
+      const Vector3 a_B = in.R_NB.transpose() * (FluidAcceleration(p, StateOf(state), in.t, in.p_N) +
+                                                 ConvectiveAcceleration(p, StateOf(state), in.t, in.p_N));
       const Vector3 expect = p.density * volume * Vector3(1.0, cm, cm).cwiseProduct(a_B);
       EXPECT_LT((f.head<3>() - expect).norm(), 1e-3 * expect.norm()) << "C_M " << cm << " sample " << j;
       // The moment of a tiny body about its own centre vanishes with its length.

@@ -308,7 +308,9 @@ struct GaussMarkovDisturbanceParams {
 /// rho S(x) (1 along the axis, inertia_coefficient across it) times the incident-wave fluid
 /// acceleration at the axis, S(x) = pi b^2 (1 - x^2/a^2), a = length/2, b = diameter/2, the
 /// spheroid centred at `center` (body frame, m) and aligned with body x. The integrals along the
-/// axis are closed-form. Moments about the body origin. Zero outside [t_start, t_end).
+/// axis are closed-form. The acceleration is the material one: the convective part (u . grad) u
+/// (second order) is added at the centre, rho V C times it (without it a hull drifting with the
+/// water sinks). Moments about the body origin. Zero outside [t_start, t_end).
 struct WaveDisturbanceParams {
   static constexpr std::string_view kType = "waves";
   double significant_height = 0.0;  ///< H_s, m (> 0)
@@ -355,7 +357,7 @@ double JonswapSpectrum(double omega, double significant_height, double peak_omeg
 /// A WaveDisturbanceParams. Throws Error::ForKey: "significant_height", "peak_period" (not > 0),
 /// "gamma" (outside [1, 7]), "components" (outside 1 .. 2000), "omega_min" (not > 0), "omega_max"
 /// (not > omega_min, or k b > 1 at omega_max: sections not small against the wavelength), "length"
-/// (not > diameter), "diameter" (not > 0), "inertia_coefficient" (outside [1, 2]), "density",
+/// (not > diameter, or > 100 diameters), "diameter" (not > 0), "inertia_coefficient" (outside [1, 2]), "density",
 /// "gravity" (not > 0), "t_start", "t_end", and the field of any non-finite number.
 class WaveDisturbance final : public DisturbanceModel {
  public:
