@@ -250,6 +250,8 @@ WaveDisturbance::WaveDisturbance(const WaveDisturbanceParams& p) : p_(p) {
                                  "the JONSWAP mean; outside, DNV-RP-C205's normalisation 1 - 0.287 ln(gamma) fails)");
   }
   RequireFinite("direction", p_.direction);
+  cos_beta_ = std::cos(p_.direction);
+  sin_beta_ = std::sin(p_.direction);
   if (p_.components < 1 || p_.components > 2000) {
     throw Error::ForKey("components", "the number of harmonics must be in 1 .. 2000 (e.g. 40)");
   }
@@ -305,7 +307,7 @@ std::unique_ptr<DisturbanceState> WaveDisturbance::CreateState(std::uint64_t see
 }
 
 double WaveDisturbance::Elevation(double t, double north, double east, const State& s) const {
-  const double xb = north * std::cos(p_.direction) + east * std::sin(p_.direction);
+  const double xb = north * cos_beta_ + east * sin_beta_;
   double z = 0.0;
   for (std::size_t i = 0; i < s.omega.size(); ++i) {
     z += s.amplitude[i] * std::cos(s.k[i] * xb - s.omega[i] * t + s.phase[i]);
@@ -317,7 +319,7 @@ Vector6 WaveDisturbance::Force(const DisturbanceInput& in, const DisturbanceStat
   Vector6 f = Vector6::Zero();
   if (!window_.contains(in.t)) return f;
   const auto& s = *static_cast<const State*>(state);
-  const double cb = std::cos(p_.direction), sb = std::sin(p_.direction);
+  const double cb = cos_beta_, sb = sin_beta_;
   const Vector3 c_N = in.p_N + in.R_NB * p_.center;
   const Vector3 axis = in.R_NB.col(0);  // body x in NED
   const double along = axis.x() * cb + axis.y() * sb;  // the axis along the propagation direction
@@ -332,9 +334,10 @@ Vector6 WaveDisturbance::Force(const DisturbanceInput& in, const DisturbanceStat
   // (second order in the wave amplitude): with u_i = A_i (cos th_i cos beta, cos th_i sin beta,
   // -sin th_i), A_i = zeta_i omega_i e^{-k_i d}, (v . grad) u_i = k_i (v_h du_i/dth - v_d u_i), so
   // it needs only the sums U = sum u_i, P = sum k_i du_i/dth, Q = sum k_i u_i (horizontal along
-  // beta: h, down: d).
+  // beta: h, down: d). With Kc = sum k_i A_i cos th_i and Ks = sum k_i A_i sin th_i these are
+  // P = (-Ks, -Kc) and Q = (Kc, -Ks).
   std::complex<double> sum_f(0.0, 0.0), sum_g(0.0, 0.0);
-  double Uh = 0.0, Ud = 0.0, Ph = 0.0, Pd = 0.0, Qh = 0.0, Qd = 0.0;
+  double Uh = 0.0, Ud = 0.0, Kc = 0.0, Ks = 0.0;
   for (std::size_t i = 0; i < s.omega.size(); ++i) {
     const double k = s.k[i], w = s.omega[i];
     const double theta = k * xb - w * in.t + s.phase[i];
@@ -349,14 +352,13 @@ Vector6 WaveDisturbance::Force(const DisturbanceInput& in, const DisturbanceStat
     const double amp = s.amplitude[i] * w * es;
     Uh += amp * ct;
     Ud -= amp * st;
-    Ph -= k * amp * st;
-    Pd -= k * amp * ct;
-    Qh += k * amp * ct;
-    Qd -= k * amp * st;
+    Kc += k * amp * ct;
+    Ks += k * amp * st;
   }
   const double area = p_.density * std::numbers::pi * b * b;
   // Re{h z} = (Im z cos beta, Im z sin beta, Re z).
-  const double conv_h = Uh * Ph - Ud * Qh, conv_d = Uh * Pd - Ud * Qd;
+  // (U . grad) u = U_h P - U_d Q.
+  const double conv_h = -Uh * Ks - Ud * Kc, conv_d = -Uh * Kc + Ud * Ks;
   const double volume = 4.0 / 3.0 * a;  // times pi b^2 (in `area`)
   const Vector3 F_N = area * (Vector3(sum_f.imag() * cb, sum_f.imag() * sb, sum_f.real()) +
                               volume * Vector3(conv_h * cb, conv_h * sb, conv_d));

@@ -79,17 +79,23 @@ n=$(grep -c "bad.yaml:4:1: bogus: unknown key" "$OUT/bad.err")
 [ "$n" -eq 1 ] || fail "bad campaign: the located message is printed $n times, expected once ($(head -3 "$OUT/bad.err"))"
 [ ! -e "$OUT/bad_out" ] || fail "bad campaign: $OUT/bad_out was created"
 
+# Polls a campaign database (up to 30 s) until it holds at least N runs; prints the count reached.
+wait_for_stored() {
+  local n=0
+  for _ in $(seq 1 600); do
+    sleep 0.05
+    n=$(python3 -c "import sqlite3; print(sqlite3.connect('file:$1?mode=ro', uri=True).execute('SELECT count(*) FROM runs').fetchone()[0])" 2> /dev/null || echo 0)
+    [ "$n" -ge "$2" ] && break
+  done
+  echo "$n"
+}
+
 # ---- 3. SIGKILL mid-way, resumed ----
 "$CLI" campaign campaigns/monte_carlo_400.yaml --out "$OUT/mc_single" --no-plots -q > /dev/null 2> "$OUT/mc_single.err" \
   || fail "single-process monte_carlo_400: exit $?"
 "${MPI[@]}" "$CLI" campaign campaigns/monte_carlo_400.yaml --out "$OUT/mc_mpi" --no-plots -q > /dev/null 2>&1 &
 launcher=$!
-stored=0
-for _ in $(seq 1 600); do
-  sleep 0.05
-  stored=$(python3 -c "import sqlite3,sys; print(sqlite3.connect('file:$OUT/mc_mpi/campaign.sqlite?mode=ro', uri=True).execute('SELECT count(*) FROM runs').fetchone()[0])" 2> /dev/null || echo 0)
-  [ "$stored" -ge 30 ] && break
-done
+stored=$(wait_for_stored "$OUT/mc_mpi/campaign.sqlite" 30)
 ranks=$(pgrep -P "$launcher")
 # shellcheck disable=SC2086
 [ -n "$ranks" ] && kill -9 $ranks
@@ -113,12 +119,7 @@ rank_pid() {
 }
 "${MPI[@]}" "$CLI" campaign campaigns/monte_carlo_400.yaml --out "$OUT/mc_term" --no-plots -q > /dev/null 2> "$OUT/mc_term.err" &
 launcher=$!
-stored=0
-for _ in $(seq 1 600); do
-  sleep 0.05
-  stored=$(python3 -c "import sqlite3,sys; print(sqlite3.connect('file:$OUT/mc_term/campaign.sqlite?mode=ro', uri=True).execute('SELECT count(*) FROM runs').fetchone()[0])" 2> /dev/null || echo 0)
-  [ "$stored" -ge 30 ] && break
-done
+stored=$(wait_for_stored "$OUT/mc_term/campaign.sqlite" 30)
 worker=$(rank_pid "$launcher" 1)
 [ -n "$worker" ] && kill -TERM "$worker"
 wait "$launcher"

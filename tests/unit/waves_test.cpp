@@ -39,31 +39,30 @@ const WaveDisturbance::State& StateOf(const std::unique_ptr<DisturbanceState>& s
   return *static_cast<const WaveDisturbance::State*>(s.get());
 }
 
-/// The incident fluid acceleration of the sea at a NED point (linear deep-water waves, summed
-/// over the harmonics; written out independently of WaveDisturbance::Force).
-Vector3 FluidAcceleration(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
+/// The incident flow's velocity and local acceleration du/dt at a NED point (linear deep-water
+/// waves, summed over the harmonics; the potential's gradient written out independently of
+/// WaveDisturbance::Force).
+struct Kinematics {
+  Vector3 velocity = Vector3::Zero();
+  Vector3 acceleration = Vector3::Zero();
+};
+Kinematics Fluid(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
   const double cb = std::cos(p.direction), sb = std::sin(p.direction);
-  Vector3 a = Vector3::Zero();
-  for (std::size_t i = 0; i < s.omega.size(); ++i) {
-    const double w = s.omega[i], k = s.k[i];
-    const double theta = k * (x.x() * cb + x.y() * sb) - w * t + s.phase[i];
-    const double amp = s.amplitude[i] * w * w * std::exp(-k * x.z());
-    a += amp * Vector3(std::sin(theta) * cb, std::sin(theta) * sb, std::cos(theta));
-  }
-  return a;
-}
-
-/// The incident flow's velocity at a NED point (the potential's gradient, written out).
-Vector3 FluidVelocity(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
-  const double cb = std::cos(p.direction), sb = std::sin(p.direction);
-  Vector3 v = Vector3::Zero();
+  Kinematics f;
   for (std::size_t i = 0; i < s.omega.size(); ++i) {
     const double w = s.omega[i], k = s.k[i];
     const double theta = k * (x.x() * cb + x.y() * sb) - w * t + s.phase[i];
     const double amp = s.amplitude[i] * w * std::exp(-k * x.z());
-    v += amp * Vector3(std::cos(theta) * cb, std::cos(theta) * sb, -std::sin(theta));
+    f.velocity += amp * Vector3(std::cos(theta) * cb, std::cos(theta) * sb, -std::sin(theta));
+    f.acceleration += amp * w * Vector3(std::sin(theta) * cb, std::sin(theta) * sb, std::cos(theta));
   }
-  return v;
+  return f;
+}
+Vector3 FluidAcceleration(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
+  return Fluid(p, s, t, x).acceleration;
+}
+Vector3 FluidVelocity(const WaveDisturbanceParams& p, const WaveDisturbance::State& s, double t, const Vector3& x) {
+  return Fluid(p, s, t, x).velocity;
 }
 
 /// The convective acceleration (u . grad) u = grad |u|^2 / 2 (irrotational flow) by central

@@ -384,6 +384,7 @@ class WaveDisturbance final : public DisturbanceModel {
   WaveDisturbanceParams p_;
   ActiveWindow window_;
   double omega_min_ = 0.0, omega_max_ = 0.0;
+  double cos_beta_ = 1.0, sin_beta_ = 0.0;  ///< of the propagation direction
 };
 
 /// A DisturbanceTerm. Throws Error::ForKey: "omega" (< 0), "t_end" (not later than t_start), and
